@@ -78,7 +78,8 @@ def test_u_star_tie_and_calculation_point_follow_symbolically():
     m = _model()
     gen = m.generated.parameter_names
     tied = LB16Hopf(m)
-    J = ca.Function("j", [tied._lam], [ca.jacobian(tied._p_expr, tied._lam)])(
+    _syms, lam, p_expr = tied.symbolic()
+    J = ca.Function("j", [lam], [ca.jacobian(p_expr, lam)])(
         tied._lam_vector(tied.values)).full()
     iw, iu = tied.names.index("omega_bar"), tied.names.index("U_xi")
     assert J[gen.index("U_star"), iw] == pytest.approx(tied.values["U_xi"], rel=1e-15)
@@ -189,8 +190,9 @@ def test_l1_full_system_equals_generated_explicit_form(searches):
     m = _model()
     setup = LB16Hopf(m)
     x = ca.SX.sym("x", 16)
-    G = m._rhs_explicit(x=x, p=setup._p_expr, o=m.o, s=ca.DM(ev.switches))["xdot"]
-    explicit = HopfProblem(x, list(setup._lam_syms), G, names=setup.names)
+    syms, _lam, p_expr = setup.symbolic()
+    G = m._rhs_explicit(x=x, p=p_expr, o=m.o, s=ca.DM(ev.switches))["xdot"]
+    explicit = HopfProblem(x, syms, G, names=setup.names)
     l1 = first_lyapunov(explicit, ev.point)
     assert l1.status == "ok"
     assert l1.l1 == pytest.approx(ev.l1, rel=1e-8)

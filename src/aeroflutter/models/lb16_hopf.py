@@ -61,6 +61,7 @@ import numpy as np
 import scipy.linalg
 from scipy.optimize import brentq
 
+from ..casadi_buffers import BufferedFunction
 from ..solvers.hopf import (HopfPoint, HopfProblem, continue_hopf, detect_crossings,
                             first_lyapunov, locate_hopf)
 from .lb16 import BRACKET_HALF_WIDTH_DEG, LB16, THETA_LIMIT_DEG
@@ -196,6 +197,163 @@ class BranchPoint:
         return tuple(int(self.switches[i]) for i in REGION_SWITCHES)
 
 
+#: Newton steps of eq. (22) unrolled in the compiled fast fixed-point step, and the largest
+#: step each may take [rad] (1 deg: the iterate stays near the root it starts from)
+_FAST_NEWTON_STEPS = 10
+_FAST_STEP_CAP = math.radians(1.0)
+#: the compiled fast step's acceptance: last Newton step below this [rad]
+_FAST_THETA_TOL = 1e-12
+#: samples of the fast route's coarse scan of eq. (22) over the bracket (0.5 deg spacing)
+_FAST_ROOT_SAMPLES = 121
+
+
+class _Structure:
+    """What :class:`LB16Hopf` compiles, once per (system, U* mode, mu variable, readings).
+
+    The generated parameter vector p is an SX function of the named parameters ``lam`` and
+    of the model's numeric entries ``data`` (29, every entry of p; the named ones and r are
+    overridden), so every CasADi function built here serves any model with the same
+    readings: a new parameter set costs no rebuild. Holds the symbolic p(lam, data), the
+    Hopf problems per frozen switch state (bound to a model's data by :meth:`LB16Hopf.problem`),
+    the mapped eq. (22) residuals and the compiled fast fixed-point step of the ``fast``
+    route.
+    """
+
+    def __init__(self, model: LB16, system: str, u_star: str, mu_variable: str):
+        self.system = system
+        self.names = tuple(mu_variable if n == "mu" else n for n in NAMED_PARAMETERS[u_star])
+        self.o = ca.DM(np.asarray(model.o, float))
+        self.fns = SimpleNamespace(rhs_full=model._rhs_full, rhs_simplified=model._rhs_simplified,
+                                   rhs_explicit=model._rhs_explicit, residual=model._residual,
+                                   state=model._state, switches=model._switches)
+        gen_names = model.generated.parameter_names
+        syms = [ca.SX.sym(n) for n in self.names]
+        by = dict(zip(self.names, syms))
+        data = ca.SX.sym("p_model", len(gen_names))
+        entries = [data[i] for i in range(len(gen_names))]
+        for n in self.names:
+            if n in gen_names:
+                entries[gen_names.index(n)] = by[n]
+        if u_star == "tied":
+            entries[gen_names.index("U_star")] = by["omega_bar"] * by["U_xi"]
+        if mu_variable == "ln_mu":
+            entries[gen_names.index("mu")] = ca.exp(by["ln_mu"])
+        # r follows a_h through the runtime's own formula (spec item 2, calc_point reading)
+        entries[gen_names.index("r")] = calculation_point(SimpleNamespace(a_h=by["a_h"]),
+                                                          model.options)
+        self.lam_syms = syms
+        self.lam = ca.vertcat(*syms)
+        self.data = data
+        self.p_expr = ca.vertcat(*entries)
+        self.p_fun = ca.Function("lb16_p_of_lam", [self.lam, data], [self.p_expr],
+                                 ["lam", "p_model"], ["p"])
+        self._problems: dict = {}
+        self._residual_maps: dict = {}
+        self._o_cols: dict = {}
+        self._fast: dict = {}
+        self._data0 = np.asarray(model.p, float)
+
+    def problem(self, s: tuple) -> HopfProblem:
+        """The unbound :class:`HopfProblem` with every switch frozen at ``s``."""
+        if s not in self._problems:
+            f = self.fns
+            x = ca.SX.sym("x", 16)
+            tag = "".join(str(int(v)) for v in s)
+            if self.system == "full":
+                xd = ca.SX.sym("xdot", 16)
+                rhs = f.rhs_full(x=x, xdot=xd, p=self.p_expr, o=self.o, s=ca.DM(s))["f"]
+                pr = HopfProblem.from_implicit(x, xd, list(self.lam_syms), rhs,
+                                               names=self.names, name=f"lb16_full_{tag}",
+                                               data=self.data, data_values=self._data0)
+            else:
+                rhs = f.rhs_simplified(x=x, p=self.p_expr, o=self.o, s=ca.DM(s))["f"]
+                pr = HopfProblem(x, list(self.lam_syms), rhs, names=self.names,
+                                 name=f"lb16_simplified_{tag}", data=self.data,
+                                 data_values=self._data0)
+            self._problems[s] = pr
+        return self._problems[s]
+
+    def residual_map(self, n: int) -> ca.Function:
+        """eq. (22) residual only (no Jacobian output), mapped over ``n`` angles (a
+        :class:`~aeroflutter.casadi_buffers.BufferedFunction`: theta (n,), p and o with ``n``
+        columns)."""
+        if n not in self._residual_maps:
+            th, pp, oo = ca.SX.sym("theta"), ca.SX.sym("p", 29), ca.SX.sym("o", 6)
+            R = self.fns.residual(theta=th, p=pp, o=oo)["R"]
+            one = ca.Function("lb16_R", [th, pp, oo], [R], ["theta", "p", "o"], ["R"])
+            self._residual_maps[n] = BufferedFunction(one.map(n))
+        return self._residual_maps[n]
+
+    def o_columns(self, n: int) -> np.ndarray:
+        """The option codes repeated in ``n`` columns (inputs of the mapped functions)."""
+        if n not in self._o_cols:
+            self._o_cols[n] = np.repeat(np.asarray(self.o, float), n, axis=1)
+        return self._o_cols[n]
+
+    def fast_step(self, n: int | None = None) -> ca.Function:
+        """The compiled fast fixed-point step, or its ``n``-point sweep (``mapaccum``), as
+        a :class:`~aeroflutter.casadi_buffers.BufferedFunction` (NumPy in and out; the
+        sweep takes ``lam`` and ``p_model`` with one column per point).
+
+        (theta_guess, lam, p_model) -> (theta, R, last_step, p, x, s, J): Newton on eq. (22)
+        from theta_guess, :data:`_FAST_NEWTON_STEPS` steps each capped at
+        :data:`_FAST_STEP_CAP`, with the generated exact dR/dtheta; then the state, its live
+        switches and the frozen Jacobian J (16 x 16, column-major in one column): of the
+        generated explicit form for the full system (at a fixed point d/dx of
+        (I - df/dx')^-1 f(x, 0) is exactly (I - df/dx')^-1 df/dx, the pencil's matrix), of
+        f_s for the simplified one. The sweep chains the steps: each starts from the
+        previous root (the accumulated theta), with lam given per column.
+        """
+        key = 1 if n is None else int(n)
+        if key not in self._fast:
+            if 1 not in self._fast:
+                f = self.fns
+                guess = ca.SX.sym("theta_guess")
+                p = self.p_expr
+                t = guess
+                step = ca.SX(0)
+                for _ in range(_FAST_NEWTON_STEPS):
+                    R, dR = f.residual(t, p, self.o)
+                    step = ca.fmin(ca.fmax(R / dR, -_FAST_STEP_CAP), _FAST_STEP_CAP)
+                    t = t - step
+                R, _dR = f.residual(t, p, self.o)
+                x = f.state(t, p, self.o)
+                sw = f.switches(x, p, self.o)
+                if self.system == "full":
+                    J = f.rhs_explicit(x, p, self.o, sw)[1]
+                else:
+                    J = f.rhs_simplified(x, p, self.o, sw)[1]
+                outs = [t, R, step, p, x, sw, ca.reshape(J, 256, 1)]
+                self._fast_fun = ca.Function(
+                    "lb16_fast_fixed_point", [guess, self.lam, self.data],
+                    [ca.densify(e) for e in outs], ["theta_guess", "lam", "p_model"],
+                    ["theta", "R", "last_step", "p", "x", "s", "J"], {"cse": True})
+                self._fast[1] = BufferedFunction(self._fast_fun)
+            if key != 1:
+                self._fast[key] = BufferedFunction(self._fast_fun.mapaccum("lb16_fast_sweep",
+                                                                           key))
+        return self._fast[key]
+
+    def fast_map(self, n: int) -> BufferedFunction:
+        """The compiled fast step mapped over ``n`` independent points (one guess each)."""
+        key = -int(n)
+        if key not in self._fast:
+            self.fast_step()
+            self._fast[key] = BufferedFunction(self._fast_fun.map(int(n)))
+        return self._fast[key]
+
+
+_STRUCTURES: dict = {}
+
+
+def _structure(model: LB16, system: str, u_star: str, mu_variable: str) -> _Structure:
+    """The cached :class:`_Structure` for ``model``'s readings (built on first use)."""
+    key = (system, u_star, mu_variable, model.options, tuple(np.asarray(model.o, float)))
+    if key not in _STRUCTURES:
+        _STRUCTURES[key] = _Structure(model, system, u_star, mu_variable)
+    return _STRUCTURES[key]
+
+
 class LB16Hopf:
     """Model B posed for the Hopf core in named parameters.
 
@@ -231,7 +389,9 @@ class LB16Hopf:
         self.model = model
         self.u_star = u_star
         self.mu_variable = mu_variable
-        self.names = tuple(mu_variable if n == "mu" else n for n in NAMED_PARAMETERS[u_star])
+        st = _structure(model, self.system, u_star, mu_variable)
+        self._st = st
+        self.names = st.names
         prm = model.params
         self.values = {n: float(getattr(prm, n)) for n in self.names if hasattr(prm, n)}
         if u_star == "tied":
@@ -239,28 +399,11 @@ class LB16Hopf:
         if mu_variable == "ln_mu":
             self.values["ln_mu"] = math.log(prm.mu)
         self.values = {n: self.values[n] for n in self.names}
-        gen_names = model.generated.parameter_names
-        syms = [ca.SX.sym(n) for n in self.names]
-        by = dict(zip(self.names, syms))
-        entries = [ca.SX(float(v)) for v in model.p]
-        for n in self.names:
-            if n in gen_names:
-                entries[gen_names.index(n)] = by[n]
-        if u_star == "tied":
-            entries[gen_names.index("U_star")] = by["omega_bar"] * by["U_xi"]
-        if mu_variable == "ln_mu":
-            entries[gen_names.index("mu")] = ca.exp(by["ln_mu"])
-        # r follows a_h through the runtime's own formula (spec item 2, calc_point reading)
-        entries[gen_names.index("r")] = calculation_point(SimpleNamespace(a_h=by["a_h"]),
-                                                          model.options)
-        self._lam_syms = syms
-        self._lam = ca.vertcat(*syms)
-        self._p_expr = ca.vertcat(*entries)
-        self._p_fun = ca.Function("lb16_p_of_lam", [self._lam], [self._p_expr], ["lam"], ["p"])
+        self._data = np.array(model.p, dtype=float)     # the numeric entries of p (data)
         self._problems: dict = {}
         self._i_theta0 = self.names.index("theta0")
-        self._CN_alpha = float(model.p[gen_names.index("CN_alpha")])
-        self._residual_maps: dict = {}
+        self._CN_alpha = float(model.p[model.generated.parameter_names.index("CN_alpha")])
+        self._C_N1, self._alpha_1 = model.C_N1, model.alpha_1
 
     # -- parameters ------------------------------------------------------------------------
     def check_name(self, name: str, what: str = "parameter") -> str:
@@ -291,7 +434,14 @@ class LB16Hopf:
     def p(self, values) -> np.ndarray:
         """The generated parameter vector (29) at named values (mapping or ``lam`` vector)."""
         lam = self._lam_vector(values)
-        return np.asarray(self._p_fun(lam)).ravel()
+        return np.asarray(self._st.p_fun(lam, self._data)).ravel()
+
+    def symbolic(self) -> tuple[list, ca.SX, ca.SX]:
+        """(scalar symbols, their column ``lam``, p(lam)): the generated parameter vector as
+        an SX expression of the named parameters at this model's numeric entries."""
+        st = self._st
+        return (list(st.lam_syms), st.lam,
+                ca.substitute(st.p_expr, st.data, ca.DM(self._data)))
 
     def _lam_vector(self, values) -> np.ndarray:
         if isinstance(values, np.ndarray):
@@ -309,34 +459,14 @@ class LB16Hopf:
         if len(s) != 4 or any(v not in (0.0, 1.0) for v in s):
             raise ValueError(f"`switches` must be 4 values in {{0, 1}}, got {s}")
         if s not in self._problems:
-            m = self.model
-            x = ca.SX.sym("x", 16)
-            tag = "".join(str(int(v)) for v in s)
-            if self.system == "full":
-                xd = ca.SX.sym("xdot", 16)
-                f = m._rhs_full(x=x, xdot=xd, p=self._p_expr, o=m.o, s=ca.DM(s))["f"]
-                pr = HopfProblem.from_implicit(x, xd, list(self._lam_syms), f,
-                                               names=self.names, name=f"lb16_full_{tag}")
-            else:
-                f = m._rhs_simplified(x=x, p=self._p_expr, o=m.o, s=ca.DM(s))["f"]
-                pr = HopfProblem(x, list(self._lam_syms), f, names=self.names,
-                                 name=f"lb16_simplified_{tag}")
-            self._problems[s] = pr
+            self._problems[s] = self._st.problem(s).bind(self._data)
         return self._problems[s]
 
     # -- fixed points ----------------------------------------------------------------------
-    def _residual_map(self, n):
-        """eq. (22) residual only (no Jacobian output), mapped over ``n`` angles."""
-        if n not in self._residual_maps:
-            th, pp, oo = ca.SX.sym("theta"), ca.SX.sym("p", 29), ca.SX.sym("o", 6)
-            R = self.model._residual(theta=th, p=pp, o=oo)["R"]
-            one = ca.Function("lb16_R", [th, pp, oo], [R], ["theta", "p", "o"], ["R"])
-            self._residual_maps[n] = one.map(n)
-        return self._residual_maps[n]
-
     def _sign_changes(self, lo, hi, n, p):
         grid = np.linspace(lo, hi, n)
-        R = np.asarray(self._residual_map(n)(grid.reshape(1, -1), p, self.model.o)).ravel()
+        R = self._st.residual_map(n)(grid, np.repeat(np.asarray(p, float)[:, None], n, axis=1),
+                                     self._st.o_columns(n))[0].ravel()
         sign = np.sign(R)
         idx = [int(i) for i in np.flatnonzero(sign[:-1] * sign[1:] <= 0)
                if not (R[i] == 0 and i > 0 and R[i - 1] == 0)]
@@ -427,11 +557,12 @@ class LB16Hopf:
         x = np.asarray(x, float).ravel()
         return self._classify(vals, x, self.p(vals), theta=float(x[12]), roots=0)
 
-    def _classify(self, vals, x, p, *, theta, roots) -> BranchPoint:
+    def _classify(self, vals, x, p, *, theta, roots, switches=None) -> BranchPoint:
         m = self.model
-        s = np.asarray(m._switches(x=x, p=p, o=m.o)["s"]).ravel()
-        d9 = float(abs(x[8]) - m.C_N1)
-        d13 = float(abs(x[12]) - m.alpha_1)
+        s = (np.asarray(m._switches(x=x, p=p, o=m.o)["s"]).ravel() if switches is None
+             else switches)
+        d9 = float(abs(x[8]) - self._C_N1)
+        d13 = float(abs(x[12]) - self._alpha_1)
         return BranchPoint(values=vals, theta=float(theta), x=x, switches=s,
                            region=_region(d9, d13), x9_minus_CN1=d9, x13_minus_alpha1=d13,
                            roots=int(roots), p=p)
@@ -439,7 +570,7 @@ class LB16Hopf:
     def boundary_function(self, k: int, bp: BranchPoint) -> float:
         """Signed distance of ``bp`` to the discontinuity surface of switch ``k``."""
         if k == 0:
-            return abs(bp.x[8]) / self._CN_alpha - self.model.alpha_1
+            return abs(bp.x[8]) / self._CN_alpha - self._alpha_1
         if k == 1:
             return bp.x13_minus_alpha1
         if k == 2:
@@ -647,18 +778,22 @@ class _Tracker:
         self.points: dict = {}      # u -> BranchPoint | None
         self.evals = 0
 
+    def _near(self, u: float) -> float | None:
+        """theta of the evaluated neighbour nearest ``u`` (None if there is none)."""
+        if not self.us:
+            return None
+        k = bisect.bisect_left(self.us, u)
+        cands = [self.us[j] for j in (k - 1, k) if 0 <= j < len(self.us)
+                 and self.points[self.us[j]] is not None]
+        if not cands:
+            return None
+        return self.points[min(cands, key=lambda v: abs(v - u))].theta
+
     def __call__(self, u: float) -> BranchPoint | None:
         u = float(u)
         if u in self.points:
             return self.points[u]
-        near = None
-        if self.us:
-            k = bisect.bisect_left(self.us, u)
-            cands = [self.us[j] for j in (k - 1, k) if 0 <= j < len(self.us)
-                     and self.points[self.us[j]] is not None]
-            if cands:
-                nb = min(cands, key=lambda v: abs(v - u))
-                near = self.points[nb].theta
+        near = self._near(u)
         vals = dict(self.fixed, mu=math.exp(u))
         bp = self.setup.fixed_point(vals, near=near)
         self.evals += 1
@@ -671,6 +806,210 @@ class _Tracker:
         if bp is None:
             return np.array([np.nan + 0j])
         return self.setup.eigenvalues(bp)
+
+    def solve(self, vals: dict, near: float) -> BranchPoint | None:
+        """The fixed point at ``vals`` nearest ``near`` (used to locate boundary events)."""
+        return self.setup.fixed_point(vals, near=near)
+
+
+class _FastTracker(_Tracker):
+    """The ``fast`` route's fixed points: compiled Newton sweeps along the grid.
+
+    The detection grid is evaluated by the compiled sweep (:meth:`_Structure.fast_step`):
+    each grid point's root of eq. (22) is reached by Newton from the previous one, and its
+    state, switches and frozen Jacobian come out of the same call; the eigenvalues of the
+    swept points are one batched ``numpy.linalg.eigvals``. A root is accepted when the last
+    Newton step is below :data:`_FAST_THETA_TOL` and it lies within 1 deg of its starting
+    root (``_WINDOW_DEG``, the robust tracker's window). Where that fails (the first point,
+    started from theta0, or a jump of the branch) the root nearest the reference is found
+    on a coarse scan of the whole bracket (:data:`_FAST_ROOT_SAMPLES` samples, 0.5 deg
+    apart) refined by Newton (a converged jump of the sweep is kept when it lies in that
+    nearest sign change), and the sweep restarts after it; only when that also fails does
+    the robust :meth:`LB16Hopf.fixed_point` run (counted in ``fallbacks``). Refinement
+    points are solved together, each by Newton from its nearest evaluated neighbour.
+
+    Unlike the robust tracker, a second root of eq. (22) nearer the starting root than the
+    one Newton reached is not looked for (``roots`` is 1), and the coarse scan misses pairs
+    of roots closer than its spacing.
+    """
+
+    def __init__(self, setup: LB16Hopf, fixed: dict):
+        super().__init__(setup, fixed)
+        self._lam0 = setup._lam_vector(dict(fixed, mu=1.0))
+        self._i_mu = setup.names.index("mu")
+        self._eig: dict = {}
+        self.fallbacks = 0
+
+    def _lam(self, us) -> np.ndarray:
+        lam = np.repeat(self._lam0[:, None], len(us), axis=1)
+        lam[self._i_mu] = np.exp(us)
+        return lam
+
+    def _point(self, u, theta, p, x, sw) -> BranchPoint:
+        vals = dict(self.fixed, mu=math.exp(u))
+        vals = {n: vals[n] for n in self.setup.names}
+        return self.setup._classify(vals, x, p, theta=theta, roots=1, switches=sw)
+
+    def _store(self, u, bp, lam=None):
+        self.evals += 1
+        bisect.insort(self.us, u)
+        self.points[u] = bp
+        if lam is not None:
+            self._eig[u] = lam
+
+    def _newton(self, u, guess):
+        """(theta, last step, p, x, s, J) of the compiled Newton step from ``guess``."""
+        st = self.setup._st
+        t, _R, step, p, x, sw, J = st.fast_step()(guess, self._lam([u]), self.setup._data)
+        return (float(t[0, 0]), float(step[0, 0]), p[:, 0], x[:, 0], sw[:, 0],
+                J.reshape(16, 16, order="F"))
+
+    def _accept(self, u, got, ref, lo=None, hi=None):
+        t, step, p, x, sw, J = got
+        if not (math.isfinite(t) and abs(step) <= _FAST_THETA_TOL):
+            return None
+        if lo is None and abs(t - ref) > math.radians(_WINDOW_DEG):
+            return None
+        if lo is not None and not lo - 1e-12 <= t <= hi + 1e-12:
+            return None
+        return self._point(u, t, p, x, sw), J
+
+    def _coarse_bracket(self, ref, p):
+        """The interval of the coarse scan of eq. (22) (at parameter vector ``p``) holding
+        the sign change nearest ``ref``, or None."""
+        theta0 = float(self._lam0[self.setup._i_theta0])
+        t0 = math.degrees(theta0)
+        lo = math.radians(max(t0 - BRACKET_HALF_WIDTH_DEG, -THETA_LIMIT_DEG))
+        hi = math.radians(min(t0 + BRACKET_HALF_WIDTH_DEG, THETA_LIMIT_DEG))
+        grid, _R, idx = self.setup._sign_changes(lo, hi, _FAST_ROOT_SAMPLES, p)
+        if not idx:
+            return None
+        mids = 0.5 * (grid[np.array(idx)] + grid[np.array(idx) + 1])
+        i = idx[int(np.argmin(np.abs(mids - ref)))]
+        return float(grid[i]), float(grid[i + 1])
+
+    def _nearest(self, u, ref):
+        """The root nearest ``ref`` by Newton from it, else from the coarse scan."""
+        got = self._newton(u, ref)
+        ok = self._accept(u, got, ref)
+        if ok is not None:
+            return ok
+        br = self._coarse_bracket(ref, got[2])
+        if br is None:
+            return None
+        return self._accept(u, self._newton(u, 0.5 * (br[0] + br[1])), ref, *br)
+
+    def _one(self, u, ref):
+        """Evaluate and store the point at ``u`` from reference root ``ref``."""
+        got = None if ref is None else self._nearest(u, ref)
+        if got is None:
+            self.fallbacks += 1
+            bp = self.setup.fixed_point(dict(self.fixed, mu=math.exp(u)), near=ref)
+            self._store(u, bp)
+            return bp
+        bp, J = got
+        self._store(u, bp, np.linalg.eigvals(J))
+        return bp
+
+    def sweep(self, us) -> None:
+        """Evaluate the grid ``us`` (increasing ln(mu)) by compiled Newton sweeps."""
+        us = [float(u) for u in us]
+        n = len(us)
+        st, data = self.setup._st, self.setup._data
+        bp = self._one(us[0], float(self._lam0[self.setup._i_theta0]))
+        k = 0
+        while k < n - 1:
+            if bp is None:          # no root here: later points start from scratch
+                k += 1
+                bp = self._one(us[k], float(self._lam0[self.setup._i_theta0]))
+                continue
+            rest = us[k + 1:]
+            cols = rest + [rest[-1]] * (n - 1 - len(rest))      # one compiled size
+            th, _R, step, P, X, SW, J = st.fast_step(n - 1)(
+                bp.theta, self._lam(cols), np.repeat(data[:, None], n - 1, axis=1))
+            th, step = th.ravel(), step.ravel()
+            m = len(rest)
+            J = J[:, :m].T.reshape(m, 16, 16).transpose(0, 2, 1)
+            conv = np.isfinite(th[:m]) & (np.abs(step[:m]) <= _FAST_THETA_TOL)
+            prev = np.concatenate([[bp.theta], th[:m - 1]])
+            good = conv & (np.abs(th[:m] - prev) <= math.radians(_WINDOW_DEG))
+            j = 0
+            while j < m:
+                if not good[j]:
+                    # a converged jump of the branch stays if it is the nearest root
+                    br = self._coarse_bracket(float(prev[j]), P[:, j]) if conv[j] else None
+                    if br is None or not br[0] - 1e-12 <= th[j] <= br[1] + 1e-12:
+                        break
+                j += 1
+            lam = np.linalg.eigvals(J[:j]) if j else ()
+            for i in range(j):
+                self._store(rest[i], self._point(rest[i], float(th[i]), P[:, i], X[:, i],
+                                                 SW[:, i]), lam[i])
+            if j == m:
+                return
+            k += j + 1
+            ref = float(th[j - 1]) if j else bp.theta
+            bp = self._one(us[k], ref)
+
+    def __call__(self, u: float) -> BranchPoint | None:
+        u = float(u)
+        if u in self.points:
+            return self.points[u]
+        return self._one(u, self._near(u))
+
+    def eigs(self, u: float) -> np.ndarray:
+        bp = self(u)
+        if bp is None:
+            return np.array([np.nan + 0j])
+        lam = self._eig.get(float(u))
+        return self.setup.eigenvalues(bp) if lam is None else lam
+
+    def batch(self, values) -> list:
+        """Eigenvalues at several ln(mu) values at once (``detect_crossings``'s ``batch``):
+        the first call sweeps them as a grid; later calls solve every new point in one
+        mapped Newton call, each from its nearest evaluated neighbour's root."""
+        values = [float(v) for v in values]
+        if not self.us:
+            self.sweep(values)
+        else:
+            self._mapped([v for v in values if v not in self.points])
+        return [self.eigs(v) for v in values]
+
+    def _mapped(self, values) -> None:
+        refs = [self._near(v) for v in values]
+        todo = [(v, r) for v, r in zip(values, refs) if r is not None]
+        for v, r in zip(values, refs):
+            if r is None:
+                self._one(v, None)
+        if not todo:
+            return
+        n = 1 << max(2, (len(todo) - 1).bit_length())        # a few compiled sizes
+        cols = todo + [todo[-1]] * (n - len(todo))
+        us = [v for v, _ in cols]
+        th, _R, step, P, X, SW, J = self.setup._st.fast_map(n)(
+            np.array([r for _, r in cols]), self._lam(us),
+            np.repeat(self.setup._data[:, None], n, axis=1))
+        th, step = th.ravel(), step.ravel()
+        m = len(todo)
+        J = J[:, :m].T.reshape(m, 16, 16).transpose(0, 2, 1)
+        good = [k for k, (v, r) in enumerate(todo)
+                if math.isfinite(th[k]) and abs(step[k]) <= _FAST_THETA_TOL
+                and abs(th[k] - r) <= math.radians(_WINDOW_DEG)]
+        lam = np.linalg.eigvals(J[good]) if good else ()
+        for i, k in enumerate(good):
+            v = todo[k][0]
+            self._store(v, self._point(v, float(th[k]), P[:, k], X[:, k], SW[:, k]), lam[i])
+        for v, r in todo:
+            if v not in self.points:
+                self._one(v, r)
+
+    def solve(self, vals: dict, near: float) -> BranchPoint | None:
+        u = math.log(vals["mu"])
+        got = self._accept(u, self._newton(u, near), near)
+        if got is None:
+            self.fallbacks += 1
+            return self.setup.fixed_point(vals, near=near)
+        return got[0]
 
 
 def _lyapunov(problem, hp):
@@ -701,8 +1040,9 @@ def _locate_in_bracket(setup: LB16Hopf, bp: BranchPoint, omega0: float, lo: floa
 
 FAST_GRID = 31
 """Detection grid size of the ``fast`` route of :func:`find_hopf_points`."""
-FAST_XTOL = 1e-3
-"""Final bracket width in ln(mu) of the ``fast`` route of :func:`find_hopf_points`."""
+FAST_WIDTH = 0.25
+"""Smallest interval of the ``fast`` route's refinement and its final bracket width, as a
+fraction of the detection grid spacing in ln(mu)."""
 
 
 def find_hopf_points(model, system: str = "full", mu_range=(1.0, 5000.0), *,
@@ -741,13 +1081,18 @@ def find_hopf_points(model, system: str = "full", mu_range=(1.0, 5000.0), *,
     max_evals : detector budget of fixed-point + eigenvalue evaluations.
     lyapunov : compute l1 at every Hopf point.
     fast : the quick route (default False: the robust search above). The detection grid
-        defaults to :data:`FAST_GRID` points instead of 121, the fast-change refinement
-        stops at a quarter of the grid spacing and brackets are bisected only to
-        :data:`FAST_XTOL` in ln(mu) (a relative width of 1e-3 in mu, ample for Newton) before
-        :func:`~aeroflutter.solvers.hopf.locate_hopf`; the located mu is the same to Newton's
-        tolerance. Riskier: a pair that dips into the right half-plane over less than a
-        quarter of the coarser spacing, or two crossings closer than that, can be missed;
-        boundary events are still located to full accuracy.
+        defaults to :data:`FAST_GRID` points instead of 121; the fixed points come from
+        compiled Newton sweeps (:class:`_FastTracker`: the grid in one call, each
+        refinement round in one mapped call, batched eigenvalues) instead of the sampled
+        root search; the fast-change refinement stops at :data:`FAST_WIDTH` of the grid
+        spacing and brackets are not bisected further: Newton
+        (:func:`~aeroflutter.solvers.hopf.locate_hopf`) starts from the bracket's lower end
+        (7 % wide in mu at the defaults) and must land within a bracket width of it. The
+        located mu is the same to Newton's tolerance. Riskier: a pair that dips into the
+        right half-plane over less than a quarter of the coarser spacing, two crossings
+        closer than that, or two roots of eq. (22) closer than the fast tracker resolves
+        (see :class:`_FastTracker`) can be missed; boundary events are still located to
+        full accuracy.
     **fixed : values of other named parameters (e.g. ``omega_bar=0.8``), overriding the
         model's.
 
@@ -771,13 +1116,14 @@ def find_hopf_points(model, system: str = "full", mu_range=(1.0, 5000.0), *,
         raise ValueError("`mu` is the scanned parameter: give `mu_range`, not `mu`")
     values = setup.merged(**fixed)
     values.pop("mu")
-    tracker = _Tracker(setup, values)
     us = np.linspace(math.log(lo), math.log(hi), int(grid))
     if fast:
-        search = detect_crossings(tracker.eigs, us, xtol=FAST_XTOL,
-                                  min_width=0.25 * (us[-1] - us[0]) / (len(us) - 1),
-                                  max_evals=max_evals)
+        tracker = _FastTracker(setup, values)
+        width = FAST_WIDTH * (us[-1] - us[0]) / (len(us) - 1)
+        search = detect_crossings(tracker.eigs, us, xtol=width, min_width=width,
+                                  max_evals=max_evals, batch=tracker.batch)
     else:
+        tracker = _Tracker(setup, values)
         search = detect_crossings(tracker.eigs, us, max_evals=max_evals)
     events = []
     for cr in search.crossings:
@@ -863,8 +1209,7 @@ def _classify(setup: LB16Hopf, tracker: _Tracker, cr, tol, lyapunov) -> HopfEven
             k = changed[0]
 
             def g(u):
-                bp = tracker.setup.fixed_point(dict(tracker.fixed, mu=math.exp(u)),
-                                               near=a.theta)
+                bp = tracker.solve(dict(tracker.fixed, mu=math.exp(u)), near=a.theta)
                 return math.nan if bp is None else setup.boundary_function(k, bp)
 
             ga, gb = setup.boundary_function(k, a), setup.boundary_function(k, b)
@@ -875,7 +1220,7 @@ def _classify(setup: LB16Hopf, tracker: _Tracker, cr, tol, lyapunov) -> HopfEven
             if ga * gb < 0:
                 u_b = brentq(g, cr.lo, cr.hi, xtol=1e-15, rtol=1e-13)
                 mu_b, res, st = math.exp(u_b), abs(g(u_b)), "located"
-                bp = tracker.setup.fixed_point(dict(tracker.fixed, mu=mu_b), near=a.theta)
+                bp = tracker.solve(dict(tracker.fixed, mu=mu_b), near=a.theta)
                 base.update(theta=bp.theta, x9=float(bp.x[8]), x13=float(bp.x[12]),
                             x9_minus_CN1=bp.x9_minus_CN1,
                             x13_minus_alpha1=bp.x13_minus_alpha1)

@@ -53,6 +53,7 @@ normalisation.
 """
 from __future__ import annotations
 
+import copy
 import math
 from dataclasses import dataclass
 from typing import Callable, Mapping, Sequence
@@ -60,6 +61,8 @@ from typing import Callable, Mapping, Sequence
 import casadi as ca
 import numpy as np
 import scipy.linalg as sla
+
+from ..casadi_buffers import BufferedFunction
 
 EPS = np.finfo(float).eps
 #: status values of a :class:`HopfPoint`
@@ -117,6 +120,28 @@ def _lu_solve(J: np.ndarray, r: np.ndarray):
 
 
 _getrf, _getrs = sla.lapack.dgetrf, sla.lapack.dgetrs
+
+
+#: LU pivot ratio of B above which the pencil (A, B) is solved as the standard problem B^-1 A
+_B_RATIO_MIN = 1e-8
+
+
+def _pencil_eig(A: np.ndarray, B: np.ndarray | None, vectors: bool = False):
+    """Eigenvalues (and right eigenvectors) of the pencil (A, B); B None means identity.
+
+    A well-conditioned B (LU pivot ratio above :data:`_B_RATIO_MIN`) is factorised and the
+    standard problem B^-1 A solved (same eigenpairs, A v = lambda B v, and several times
+    cheaper than the QZ algorithm); otherwise QZ (``scipy.linalg.eig(A, B)``), whose infinite
+    eigenvalues the callers drop.
+    """
+    if B is not None:
+        lu, piv, info = _getrf(B)
+        u = np.abs(np.diagonal(lu))
+        if info == 0 and u.max() > 0 and u.min() / u.max() > _B_RATIO_MIN:
+            A = _getrs(lu, piv, A)[0]
+        else:
+            return sla.eig(A, B) if vectors else sla.eig(A, B, right=False)
+    return np.linalg.eig(A) if vectors else np.linalg.eigvals(A)
 
 
 def _null_vector(M: np.ndarray) -> tuple[np.ndarray, float]:
@@ -194,10 +219,17 @@ class HopfProblem:
         Options for the CasADi function of the augmented system (the one evaluated at every
         Newton step), e.g. ``{"jit": True, ...}`` for a compiled runtime cache; ``cse`` is on
         by default.
+    data : SX or MX column symbol (k,), optional
+        Fixed numeric inputs that are never free parameters (e.g. a model's whole parameter
+        vector). Every compiled function takes them as inputs, so one problem serves any
+        data values: :meth:`bind` gives a problem with other values that shares the compiled
+        functions (no rebuild).
+    data_values : (k,) array, required with ``data``
+        The values of ``data`` in this problem.
     """
 
     def __init__(self, x, lam, F, A=None, B=None, G=None, *, names=None, name="hopf",
-                 function_options: Mapping | None = None):
+                 function_options: Mapping | None = None, data=None, data_values=None):
         if isinstance(lam, (list, tuple)):
             if names is None:
                 names = [self._symbol_name(s) for s in lam]
@@ -207,10 +239,19 @@ class HopfProblem:
         kind = type(x)
         if not isinstance(lam, kind):
             raise ValueError("`x` and `lam` must be of the same CasADi type (SX or MX)")
-        for label, s in (("x", x), ("lam", lam)):
+        if data is None:
+            if data_values is not None:
+                raise ValueError("`data_values` given without `data`")
+            data = kind(0, 1)
+        elif not isinstance(data, kind):
+            raise ValueError("`data` must be of the same CasADi type as `x` (SX or MX)")
+        for label, s in (("x", x), ("lam", lam), ("data", data)):
+            if data.numel() == 0 and label == "data":
+                continue
             if s.size2() != 1 or not s.is_valid_input():
                 raise ValueError(f"`{label}` must be a column of purely symbolic CasADi variables")
         n, m = x.size1(), lam.size1()
+        self._data_values = self._check_data(data_values, data.numel())
         if names is None:
             if kind is ca.SX:
                 names = [self._symbol_name(lam[i]) for i in range(m)]
@@ -249,9 +290,14 @@ class HopfProblem:
         self.has_mass = B is not None
         self._kind = kind
         self._index = {nm: i for i, nm in enumerate(names)}
+        # every compiled function takes the named parameters followed by the data as one
+        # vector ``p`` (lam_ext); the caches are shared by the problems bind() makes
+        self._lam_ext = ca.vertcat(lam, data)
+        self._data = data
         self._aug_cache: dict = {}
-        self._forms_cache = None
+        self._shared: dict = {"forms": None}
         self._options = dict(function_options or {})
+        lam = self._lam_ext
 
         exprs = {"F": F, "A": A_expr, "B": B_expr}
         if G is not None:
@@ -267,19 +313,21 @@ class HopfProblem:
             Bur, Bui = ur, ui
         else:
             Bur, Bui = ca.mtimes(B_expr, ur), ca.mtimes(B_expr, ui)
-        self._lin = ca.Function(f"{name}_lin", [x, lam], [F, A_expr, B_expr],
-                                ["x", "p"], ["F", "A", "B"])
+        self._lin = BufferedFunction(ca.Function(
+            f"{name}_lin", [x, lam], [ca.densify(e) for e in (F, A_expr, B_expr)],
+            ["x", "p"], ["F", "A", "B"]))
         self._prod = ca.Function(f"{name}_prod", [x, lam, ur, ui], [F, Aur, Aui, Bur, Bui],
                                  ["x", "p", "ur", "ui"], ["F", "Aur", "Aui", "Bur", "Bui"])
-        dx, dp = kind.sym("dx", n), kind.sym("dp", m)
+        dx, dp = kind.sym("dx", n), kind.sym("dp", lam.size1())
 
         def ddir(e):
             return ca.jtimes(e, x, dx) + ca.jtimes(e, lam, dp)
 
-        self._dir = ca.Function(f"{name}_dir", [x, lam, ur, ui, dx, dp],
-                                [ddir(Aur), ddir(Aui), ddir(Bur), ddir(Bui), ca.jacobian(F, lam)],
-                                ["x", "p", "ur", "ui", "dx", "dp"],
-                                ["dAur", "dAui", "dBur", "dBui", "jac_F_p"])
+        self._dir = BufferedFunction(ca.Function(
+            f"{name}_dir", [x, lam, ur, ui, dx, dp],
+            [ca.densify(e) for e in (ddir(Aur), ddir(Aui), ddir(Bur), ddir(Bui),
+                                     ca.jacobian(F, lam))],
+            ["x", "p", "ur", "ui", "dx", "dp"], ["dAur", "dAui", "dBur", "dBui", "jac_F_p"]))
 
     # -- construction helpers ------------------------------------------------------------------
     def _function(self, name, ins, outs, in_names, out_names):
@@ -294,19 +342,45 @@ class HopfProblem:
             raise ValueError("`names` is required unless `lam` consists of named scalar symbols")
         return s.name()
 
+    @staticmethod
+    def _check_data(values, k: int) -> np.ndarray:
+        if k == 0:
+            return np.zeros(0)
+        if values is None:
+            raise ValueError("`data_values` is required with `data`")
+        v = np.asarray(values, dtype=float).ravel()
+        if v.shape != (k,):
+            raise ValueError(f"`data_values` must have {k} entries, got {v.size}")
+        if not np.all(np.isfinite(v)):
+            raise ValueError("`data_values` must be finite")
+        return v
+
+    def bind(self, data_values) -> "HopfProblem":
+        """This problem with other ``data`` values, sharing every compiled function."""
+        other = copy.copy(self)
+        other._data_values = self._check_data(data_values, self._data.numel())
+        return other
+
+    @property
+    def data_values(self) -> np.ndarray:
+        """The values of the ``data`` inputs (empty without data)."""
+        return self._data_values.copy()
+
     def _check_free_symbols(self, exprs: dict):
-        allowed = ca.vertcat(self.x, self.lam)
+        allowed = ca.vertcat(self.x, self._lam_ext)
         for label, e in exprs.items():
             try:
-                ca.Function("check", [self.x, self.lam], [e])
+                ca.Function("check", [self.x, self._lam_ext], [e])
             except RuntimeError:
                 extra = [str(s) for s in ca.symvar(e) if not ca.depends_on(allowed, s)] \
                     if self._kind is ca.SX else []
-                raise ValueError(f"`{label}` depends on symbols other than `x` and `lam`"
+                raise ValueError(f"`{label}` depends on symbols other than `x`, `lam` and "
+                                 f"`data`"
                                  + (f": {_ticks(extra)}" if extra else "")) from None
 
     @classmethod
-    def from_implicit(cls, x, xdot, lam, f, *, G=None, names=None, name="hopf"):
+    def from_implicit(cls, x, xdot, lam, f, *, G=None, names=None, name="hopf", data=None,
+                      data_values=None):
         """Problem of the implicit system x' = f(x, x', lam) at its fixed points.
 
         F = f(x, 0), A = df/dx (x, 0), B = I - df/dx' (x, 0). When f is affine in x'
@@ -330,11 +404,13 @@ class HopfProblem:
         B = kind.eye(n) - N0
         if G is None and not ca.depends_on(N, xdot):
             G = ca.solve(B, F)
-        return cls(x, lam, F, A=A, B=B, G=G, names=names, name=name)
+        return cls(x, lam, F, A=A, B=B, G=G, names=names, name=name, data=data,
+                   data_values=data_values)
 
     # -- numeric access ------------------------------------------------------------------------
     def parameter_vector(self, values: Mapping) -> np.ndarray:
-        """(m,) parameter vector in ``names`` order from a complete {name: value} mapping."""
+        """(m + k,) input vector of the compiled functions: the m named parameters in
+        ``names`` order from a complete {name: value} mapping, then the k data values."""
         if not isinstance(values, Mapping):
             raise ValueError("parameter values must be a mapping {name: value}")
         unknown = [k for k in values if k not in self._index]
@@ -348,7 +424,7 @@ class HopfProblem:
         bad = [k for k, v in zip(self.names, p) if not np.isfinite(v)]
         if bad:
             raise ValueError(f"parameter(s) {_ticks(bad)} must be finite")
-        return p
+        return np.concatenate([p, self._data_values]) if self._data_values.size else p
 
     def index(self, name: str) -> int:
         """Position of parameter ``name`` in ``lam``."""
@@ -365,15 +441,19 @@ class HopfProblem:
         return x0
 
     def linearisation(self, x, values) -> tuple:
-        """(F, A, B) as NumPy arrays at ``x`` and parameters ``values`` (mapping or vector)."""
+        """(F, A, B) as NumPy arrays at ``x`` and parameters ``values`` (a mapping, or the
+        vector of :meth:`parameter_vector`)."""
         p = values if isinstance(values, np.ndarray) else self.parameter_vector(values)
         F, A, B = self._lin(self._state(x, "x"), p)
-        return _vec(F), _np(A), _np(B)
+        return F.ravel(), A, B
 
     def eigenvalues(self, x, values) -> np.ndarray:
         """Finite eigenvalues of the pencil (A, B) at ``x`` and ``values`` [1/time]."""
         _F, A, B = self.linearisation(x, values)
-        lam = sla.eigvals(A, B) if self.has_mass else np.linalg.eigvals(A)
+        return self._finite_eigenvalues(A, B)
+
+    def _finite_eigenvalues(self, A, B) -> np.ndarray:
+        lam = _pencil_eig(A, B if self.has_mass else None)
         return lam[np.isfinite(lam)]
 
     # -- compiled pieces -----------------------------------------------------------------------
@@ -381,7 +461,7 @@ class HopfProblem:
         """Augmented residual and exact Jacobian for free parameter positions ``free_idx``."""
         if free_idx in self._aug_cache:
             return self._aug_cache[free_idx]
-        kind, n, m, k = self._kind, self.n, self.m, len(free_idx)
+        kind, n, m, k = self._kind, self.n, self._lam_ext.size1(), len(free_idx)
         y, pf, c = kind.sym("y", 3 * n + 1 + k), kind.sym("p", m), kind.sym("c", 2 * n)
         xs, vr, vi, om = y[:n], y[n:2 * n], y[2 * n:3 * n], y[3 * n]
         pe = [pf[i] for i in range(m)]
@@ -401,21 +481,21 @@ class HopfProblem:
 
     def _forms(self):
         """(jac_G, B(u, v), C(u, v, w)) functions of the explicit field G."""
-        if self._forms_cache is None:
+        if self._shared["forms"] is None:
             if self.G is None:
                 raise ValueError("the first Lyapunov coefficient needs the explicit vector field "
                                  "`G` when `B` is given (pass G to HopfProblem, or use "
                                  "HopfProblem.from_implicit with f affine in x')")
-            kind, n, x, lam = self._kind, self.n, self.x, self.lam
+            kind, n, x, lam = self._kind, self.n, self.x, self._lam_ext
             u, v, w = kind.sym("u", n), kind.sym("v", n), kind.sym("w", n)
             Bf = ca.jtimes(ca.jtimes(self.G, x, u), x, v)
             Cf = ca.jtimes(Bf, x, w)
-            self._forms_cache = (
+            self._shared["forms"] = (
                 ca.Function(f"{self.name}_jac_G", [x, lam], [ca.jacobian(self.G, x)]),
                 ca.Function(f"{self.name}_B", [x, lam, u, v], [Bf]),
                 ca.Function(f"{self.name}_C", [x, lam, u, v, w], [Cf]),
             )
-        return self._forms_cache
+        return self._shared["forms"]
 
 
 # ---------------------------------------------------------------------------------------------
@@ -648,11 +728,10 @@ def _full_params(p_fixed, free_idx, y, n):
     return p
 
 
-def _crossing_rate(problem, x, p, v, omega, free) -> dict | None:
-    """d Re(lambda)/d(parameter) of the critical eigenvalue, along the fixed-point branch."""
-    n, m = problem.n, problem.m
-    _F, A, B = problem._lin(x, p)
-    A, B = _np(A), _np(B)
+def _crossing_rate(problem, x, p, v, omega, free, A, B) -> dict | None:
+    """d Re(lambda)/d(parameter) of the critical eigenvalue, along the fixed-point branch
+    (A, B: the linearisation at x, p)."""
+    n, m = problem.n, p.size
     lam = 1j * omega
     # left eigenvector: w^H (A - lam B) = 0  <=>  (A - lam B)^H w = 0
     w, _s = _null_vector((A - lam * B).conj().T)
@@ -660,7 +739,7 @@ def _crossing_rate(problem, x, p, v, omega, free) -> dict | None:
     if abs(denom) < 1e-14 * np.linalg.norm(w) * np.linalg.norm(B @ v):
         return None
     out = {}
-    Fp = _np(problem._dir(x, p, v.real, v.imag, np.zeros(n), np.zeros(m))[4])
+    Fp = problem._dir(x, p, v.real, v.imag, np.zeros(n), np.zeros(m))[4]
     for name in free:
         i = problem._index[name]
         dp = np.zeros(m)
@@ -669,8 +748,8 @@ def _crossing_rate(problem, x, p, v, omega, free) -> dict | None:
         if xa is None:
             return None
         dAr, dAi, dBr, dBi, _ = problem._dir(x, p, v.real, v.imag, xa, dp)
-        dAv = _vec(dAr) + 1j * _vec(dAi)
-        dBv = _vec(dBr) + 1j * _vec(dBi)
+        dAv = dAr.ravel() + 1j * dAi.ravel()
+        dBv = dBr.ravel() + 1j * dBi.ravel()
         out[name] = float((np.vdot(w, dAv - lam * dBv) / denom).real)
     return out
 
@@ -682,11 +761,12 @@ def _make_point(problem, y, p_fixed, free, free_idx, hist, iters, status, messag
     p = _full_params(p_fixed, free_idx, y, n)
     eigs = None
     rate = None
-    if status == "converged":
+    if status == "converged" and (eigenvalues or rates):
+        _F, A, B = problem.linearisation(x, p)
         if eigenvalues:
-            eigs = problem.eigenvalues(x, p)
+            eigs = problem._finite_eigenvalues(A, B)
         if rates:
-            rate = _crossing_rate(problem, x, p, v, omega, free)
+            rate = _crossing_rate(problem, x, p, v, omega, free, A, B)
     return HopfPoint(parameters=dict(zip(problem.names, (float(t) for t in p))), free=tuple(free),
                      omega=omega, eigenvector=_canonical(v), x=np.array(x, dtype=float),
                      residual=float(hist[-1]), residual_history=tuple(hist), iterations=iters,
@@ -740,10 +820,7 @@ def locate_hopf(problem: HopfProblem, x0, lam_values: Mapping, free: str, omega0
         if omega0 is None:
             omega0 = float((np.vdot(v, A @ v) / np.vdot(v, B @ v)).imag)
     else:
-        if problem.has_mass:
-            lam, V = sla.eig(A, B)
-        else:
-            lam, V = np.linalg.eig(A)
+        lam, V = _pencil_eig(A, B if problem.has_mass else None, vectors=True)
         ok = np.isfinite(lam) & (lam.imag > _IMAG_TOL * np.maximum(1.0, np.abs(lam)))
         if not np.any(ok):
             return fail("no complex eigenvalue pair of (A, B) at the initial guess "
@@ -952,14 +1029,8 @@ class _Sample:
     pair_im: np.ndarray      # their imaginary parts, same order
     real_re: np.ndarray      # real eigenvalues, descending
     dropped: int
-
-    @property
-    def psi(self) -> float:
-        return float(self.pair_re[0]) if self.pair_re.size else -math.inf
-
-    @property
-    def psi_r(self) -> float:
-        return float(self.real_re[0]) if self.real_re.size else -math.inf
+    psi: float = -math.inf   # the critical pair's real part (-inf: no pair)
+    psi_r: float = -math.inf  # the largest real eigenvalue (-inf: none)
 
 
 def _sample(fn_eigs, value, re_tol, imag_tol) -> _Sample:
@@ -972,12 +1043,39 @@ def _sample(fn_eigs, value, re_tol, imag_tol) -> _Sample:
     order = np.argsort(-up.real, kind="stable")
     reals = np.sort(lam[~cplx].real)[::-1]
     count = int(np.sum(lam.real > re_tol))
-    return _Sample(count, up.real[order], up.imag[order], reals, dropped)
+    pair_re = up.real[order]
+    return _Sample(count, pair_re, up.imag[order], reals, dropped,
+                   float(pair_re[0]) if pair_re.size else -math.inf,
+                   float(reals[0]) if reals.size else -math.inf)
+
+
+def _fast_changes(samples: dict, min_width: float, re_tol: float) -> np.ndarray:
+    """Midpoints of the intervals between sorted samples where a critical test function
+    (psi, psi_r) changes fast compared with its distance from re_tol: L h / 2 >= min |f - re_tol|
+    with L twice the largest secant slope of the interval and its neighbours (intervals no
+    wider than ``min_width``, or with both ends within re_tol of zero, are left alone)."""
+    ps = np.array(sorted(samples))
+    h = np.diff(ps)
+    flag = np.zeros(h.size, dtype=bool)
+    with np.errstate(invalid="ignore"):
+        for key in ("psi", "psi_r"):
+            f = np.array([getattr(samples[v], key) for v in ps])
+            fa, fb = f[:-1], f[1:]
+            fin = np.isfinite(fa) & np.isfinite(fb)
+            slope = np.where(fin, np.abs(fb - fa) / h, np.nan)
+            left = np.concatenate([[np.nan], slope[:-1]])
+            right = np.concatenate([slope[1:], [np.nan]])
+            L = 2.0 * np.fmax(np.fmax(slope, left), right)
+            near = np.minimum(np.abs(fa - re_tol), np.abs(fb - re_tol))
+            zero = (np.abs(fa) <= re_tol) & (np.abs(fb) <= re_tol)
+            flag |= fin & (h > min_width) & ~zero & (L * h / 2 >= near)
+    return (0.5 * (ps[:-1] + ps[1:]))[flag]
 
 
 def detect_crossings(fn_eigs: Callable, grid_values: Sequence, refine: bool = True, *,
                      xtol: float | None = None, re_tol: float = 0.0, imag_tol: float = _IMAG_TOL,
-                     min_width: float | None = None, max_evals: int = 4000) -> CrossingSearch:
+                     min_width: float | None = None, max_evals: int = 4000,
+                     batch: Callable | None = None) -> CrossingSearch:
     """Bracket every crossing of the imaginary axis along one parameter.
 
     Two detectors run on the same samples: the count of eigenvalues with Re > ``re_tol``,
@@ -1009,6 +1107,10 @@ def detect_crossings(fn_eigs: Callable, grid_values: Sequence, refine: bool = Tr
     min_width : smallest interval the fast-change refinement bisects (default 1e-4 of the
         range).
     max_evals : budget of eigenvalue evaluations.
+    batch : optional callable values -> sequence of eigenvalue arrays (one per value), used
+        for the initial grid and for each round of the fast-change refinement (the points of
+        a round are independent), e.g. one vectorised evaluation; ``fn_eigs`` still serves
+        the bisection. It must return what ``fn_eigs`` would at each value.
     """
     g = np.asarray(grid_values, dtype=float).ravel()
     if g.size < 2:
@@ -1036,41 +1138,39 @@ def detect_crossings(fn_eigs: Callable, grid_values: Sequence, refine: bool = Tr
             samples[v] = _sample(fn_eigs, v, re_tol, imag_tol)
         return samples[v]
 
-    for v in g:
-        if get(v) is None:
-            break
+    def get_many(values):
+        """Evaluate ``values`` (those not yet sampled, within the budget) at once."""
+        new = []
+        for v in values:
+            v = float(v)
+            if v in samples or v in new:
+                continue
+            if budget["left"] <= len(new):
+                budget["hit"] = True
+                break
+            new.append(v)
+        if not new:
+            return
+        if batch is None:
+            for v in new:
+                get(v)
+            return
+        lams = batch(new)
+        if len(lams) != len(new):
+            raise ValueError(f"`batch` returned {len(lams)} results for {len(new)} values")
+        budget["left"] -= len(new)
+        for v, lam in zip(new, lams):
+            samples[v] = _sample(lambda _v, lam=lam: lam, v, re_tol, imag_tol)
+
+    get_many(g)
 
     # 1. fast-change refinement of the critical test functions
     if refine:
         while not budget["hit"]:
-            ps = sorted(samples)
-            flagged = []
-            for i in range(len(ps) - 1):
-                a, b = ps[i], ps[i + 1]
-                h = b - a
-                if h <= min_width:
-                    continue
-                for key in ("psi", "psi_r"):
-                    fa, fb = getattr(samples[a], key), getattr(samples[b], key)
-                    if not (np.isfinite(fa) and np.isfinite(fb)):
-                        continue
-                    if abs(fa) <= re_tol and abs(fb) <= re_tol:
-                        continue
-                    slopes = [abs(fb - fa) / h]
-                    for j in (i - 1, i + 1):
-                        if 0 <= j < len(ps) - 1:
-                            c0, c1 = getattr(samples[ps[j]], key), getattr(samples[ps[j + 1]], key)
-                            if np.isfinite(c0) and np.isfinite(c1):
-                                slopes.append(abs(c1 - c0) / (ps[j + 1] - ps[j]))
-                    L = 2.0 * max(slopes)
-                    if L * h / 2 >= min(abs(fa - re_tol), abs(fb - re_tol)):
-                        flagged.append(0.5 * (a + b))
-                        break
-            if not flagged:
+            flagged = _fast_changes(samples, min_width, re_tol)
+            if not flagged.size:
                 break
-            for v in flagged:
-                if get(v) is None:
-                    break
+            get_many(flagged)
 
     def changes(sa: _Sample, sb: _Sample):
         """(count change, [changed pair order k], [changed real order k])."""

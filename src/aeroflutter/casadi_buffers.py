@@ -1,0 +1,60 @@
+"""Calling CasADi functions with NumPy arrays through their zero-copy buffer interface.
+
+A plain ``Function.__call__`` converts every argument to a ``DM`` and every result back
+element by element, which costs more than evaluating a small function; ``Function.buffer``
+evaluates straight from and into NumPy memory. Used on the hot paths (Newton steps, the
+compiled fixed-point sweeps of model B).
+"""
+from __future__ import annotations
+
+import casadi as ca
+import numpy as np
+
+
+class BufferedFunction:
+    """A CasADi function evaluated through ``Function.buffer`` with NumPy arrays.
+
+    Parameters
+    ----------
+    fun : ca.Function whose outputs are all dense (the buffer holds nonzeros only; a sparse
+        output would come back scattered, so it is refused: wrap it in ``ca.densify``).
+
+    Calling it with one array-like per input (any shape with the input's number of
+    elements, column-major for matrices, scalars allowed) returns a tuple of fresh NumPy
+    arrays, each of the output's shape (n, m).
+    """
+
+    def __init__(self, fun: ca.Function):
+        self.fun = fun
+        self.in_sizes = [fun.size1_in(i) * fun.size2_in(i) for i in range(fun.n_in())]
+        self.out_shapes = [(fun.size1_out(i), fun.size2_out(i)) for i in range(fun.n_out())]
+        for i, (r, c) in enumerate(self.out_shapes):
+            if fun.nnz_out(i) != r * c:
+                raise ValueError(f"output {fun.name_out(i)!r} of {fun.name()!r} is sparse; "
+                                 f"densify it to call it through a buffer")
+        for i, k in enumerate(self.in_sizes):
+            if fun.nnz_in(i) != k:
+                raise ValueError(f"input {fun.name_in(i)!r} of {fun.name()!r} is sparse")
+        self.buf, self._eval = fun.buffer()
+
+    def __call__(self, *args):
+        if len(args) != len(self.in_sizes):
+            raise ValueError(f"{self.fun.name()} takes {len(self.in_sizes)} inputs, "
+                             f"got {len(args)}")
+        keep = []
+        for i, (a, k) in enumerate(zip(args, self.in_sizes)):
+            arr = np.asarray(a, dtype=float)
+            if arr.ndim > 1:
+                arr = arr.ravel(order="F")
+            arr = np.ascontiguousarray(arr.reshape(-1))
+            if arr.size != k:
+                raise ValueError(f"input {self.fun.name_in(i)!r} of {self.fun.name()!r} needs "
+                                 f"{k} values, got {arr.size}")
+            keep.append(arr)
+            self.buf.set_arg(i, memoryview(arr))
+        outs = [np.empty(r * c) for r, c in self.out_shapes]
+        for i, o in enumerate(outs):
+            self.buf.set_res(i, memoryview(o))
+        self._eval()
+        return tuple(o.reshape(c, r).T if c > 1 else o.reshape(r, 1)
+                     for o, (r, c) in zip(outs, self.out_shapes))
