@@ -367,6 +367,36 @@ def test_continuation_brusselator_curve_and_bounds():
     assert fresh["b"] == pytest.approx(pt["b"], abs=1e-10)
 
 
+def test_continuation_points_solve_the_augmented_system():
+    """The chord corrector's points meet ``tol`` on the true residual and agree with Newton.
+
+    Every point (large steps, so that the corrector iterates several times, and a tight
+    tol) must satisfy F = 0 and A v = i omega v, carry its final residual <= tol, lie on
+    the exact curve b = 1 + a^2, omega = a, and coincide with a fresh Newton location in b
+    at its a (the previous, full-Newton corrector's answer).
+    """
+    pr = brusselator()
+    hp = locate_hopf(pr, *bruss_start(1.0), "b")
+    for tol, step in ((1e-11, 0.25), (1e-13, 0.1)):
+        curve = continue_hopf(pr, hp, ("a", "b"), {"a": (0.5, 2.5)}, step=step, tol=tol)
+        assert curve.status == "bound", curve.message
+        assert len(curve.points) > 5
+        for pt in curve.points[1:]:
+            assert pt.status == "converged"
+            assert pt.residual <= tol and pt.residual == pt.residual_history[-1]
+            F, A, _B = pr.linearisation(pt.x, pt.parameters)
+            v = pt.eigenvector
+            assert np.linalg.norm(F) <= tol
+            assert np.linalg.norm(A @ v - 1j * pt.omega * v) <= 10 * tol
+            assert pt["b"] == pytest.approx(1 + pt["a"] ** 2, abs=1e3 * tol)
+            assert pt.omega == pytest.approx(pt["a"], abs=1e3 * tol)
+            fresh = locate_hopf(pr, pt.x, dict(pt.parameters, b=pt["b"] + 0.01), "b",
+                                tol=1e-14)
+            assert fresh.status == "converged"
+            assert fresh["b"] == pytest.approx(pt["b"], abs=1e3 * tol)
+            assert fresh.omega == pytest.approx(pt.omega, abs=1e3 * tol)
+
+
 def test_continuation_fold_in_first_parameter():
     """Hopf curve p1 = p2^2 (mu = p1 - p2^2), with the fixed point moving: fold in p1 at 0."""
     x = ca.SX.sym("x", 2)

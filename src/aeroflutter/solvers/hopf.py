@@ -53,9 +53,10 @@ normalisation.
 """
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
-from typing import Callable, Mapping, Sequence
+from typing import Callable, Mapping, NamedTuple, Sequence
 
 import casadi as ca
 import numpy as np
@@ -395,7 +396,9 @@ class HopfProblem:
         fun = self._function(f"{self.name}_aug", [y, pf, c], [R, ca.densify(ca.jacobian(R, y))],
                              ["y", "p", "c"], ["r", "jac_r_y"])
         resjac = _Evaluator(fun)
-
+        # the residual alone, for the chord corrector of continue_hopf (built on first use)
+        resjac.residual_function = functools.cache(lambda: self._function(
+            f"{self.name}_aug_r", [y, pf, c], [R], ["y", "p", "c"], ["r"]))
         self._aug_cache[free_idx] = resjac
         return resjac
 
@@ -1184,6 +1187,205 @@ def detect_crossings(fn_eigs: Callable, grid_values: Sequence, refine: bool = Tr
 # ---------------------------------------------------------------------------------------------
 # continuation in two parameters
 # ---------------------------------------------------------------------------------------------
+_CHORD_RATIO = 0.25    # residual contraction above which the chord corrector refreshes J
+_FOLD_SAFETY = 10.0    # margin on the chord tangent's error in the fold test
+
+
+class _Bordered:
+    """The augmented system of a curve at fixed (p, c), with its arclength-bordered Jacobian.
+
+    ``M`` is the (N, N) Fortran-ordered bordered matrix [J(y); w^T]: :meth:`jacobian` writes
+    J(y) into its first N - 1 rows, the caller writes the border row w. Both CasADi functions
+    (residual and Jacobian, residual alone) are bound once, through CasADi's buffer
+    interface, to preallocated arrays, so an evaluation costs the CasADi call and one copy
+    of y. The residual returned is an internal array, overwritten by the next call of the
+    same method: use it before calling again.
+    """
+
+    def __init__(self, resjac: _Evaluator, p, c):
+        self._fun_rj, self._fun_r = resjac.fun, resjac.residual_function()
+        N = self._fun_rj.size1_in(0)
+        self.N = N
+        self.M = np.zeros((N, N), order="F")
+        self._y = np.zeros(N)
+        self._p = np.array(p, dtype=float)
+        self._c = np.array(c, dtype=float)
+        self._r_jac = np.empty(N - 1)       # residual output of the Jacobian evaluation
+        self._r_only = np.empty(N - 1)      # output of the residual-only evaluation
+        self._jt = np.empty((N, N - 1))     # J^T in C order = J in CasADi's column-major order
+        self._keep = []                     # the FunctionBuffer objects must stay alive
+        try:
+            self._call_rj = self._bind(self._fun_rj, (self._r_jac, self._jt))
+            self._call_r = self._bind(self._fun_r, (self._r_only,))
+        except (AttributeError, RuntimeError):     # older CasADi: plain calls
+            self._call_rj = self._call_r = None
+
+    def _bind(self, fun, outs):
+        buf, call = fun.buffer()
+        for i, a in enumerate((self._y, self._p, self._c)):
+            buf.set_arg(i, memoryview(a))
+        for i, a in enumerate(outs):
+            buf.set_res(i, memoryview(a))
+        self._keep.append(buf)
+        return call
+
+    def set_c(self, c):
+        """New normalisation vector c (2n,)."""
+        self._c[:] = c
+
+    def residual(self, y) -> np.ndarray:
+        """(N - 1,) augmented residual at y (without the arclength row)."""
+        self._y[:] = y
+        if self._call_r is None:
+            self._r_only[:] = _vec(self._fun_r(self._y, self._p, self._c))
+        else:
+            self._call_r()
+        return self._r_only
+
+    def jacobian(self, y) -> np.ndarray:
+        """Residual at y, as :meth:`residual`; J(y) goes into ``M[:-1]``."""
+        self._y[:] = y
+        if self._call_rj is None:
+            r, J = self._fun_rj(self._y, self._p, self._c)
+            self._r_jac[:] = _vec(r)
+            self._jt[:] = _np(J).T
+        else:
+            self._call_rj()
+        self.M[:-1] = self._jt.T
+        return self._r_jac
+
+
+def _factor(M: np.ndarray):
+    """LU of M (LAPACK dgetrf) as (lu, piv, pivot ratio); lu None if singular or non-finite.
+
+    Same singularity test as :func:`_lu_solve` (pivot ratio <= ``_RCOND_MIN``; NaN fails it).
+    """
+    lu, piv, info = _getrf(M)
+    if info > 0:
+        return None, None, 0.0
+    u = np.abs(lu.diagonal())
+    umax = u.max()
+    ratio = float(u.min() / umax) if umax > 0 else 0.0
+    if not ratio > _RCOND_MIN:
+        return None, None, ratio
+    return lu, piv, ratio
+
+
+class _Corrected(NamedTuple):
+    """Outcome of :func:`_chord_correct`."""
+
+    y: np.ndarray                # last iterate
+    hist: tuple                  # residual 2-norm at every iterate, the predictor first
+    iters: int                   # corrections taken
+    status: str                  # as HopfPoint.status
+    message: str
+    lu: np.ndarray | None        # LU factors of [J(y_lu); wt^T] last used (None: singular)
+    piv: np.ndarray | None
+    y_lu: np.ndarray             # where that Jacobian was evaluated
+    refreshes: int               # Jacobian evaluations after the predictor's
+
+
+def _chord_correct(bs: _Bordered, y_pred, y_base, wt, h, tol, max_iter,
+                   diverge=1e3) -> _Corrected:
+    """Chord (Shamanskii) corrector of a pseudo-arclength step.
+
+    Solves R(y) = 0, wt.(y - y_base) = h from the predictor ``y_pred``. The bordered
+    matrix [J; wt^T] is evaluated and factorised at the predictor and reused: an iteration
+    costs one residual-only evaluation and one back-substitution (dgetrs). The Jacobian and
+    its LU are refreshed at the current iterate when the residual does not contract by
+    ``_CHORD_RATIO``, or when at the observed rate the remaining iterations cannot reach
+    ``tol``; after a refresh the iteration is a Newton step. Convergence is tested on the
+    true residual 2-norm of the full bordered system (R and the arclength row), never on the
+    update size, with :func:`_newton`'s guards: halving a step only when it gives
+    non-finite values, divergence by ``diverge``, stagnation at round-off, "singular" for a
+    singular (or non-finite) bordered Jacobian at the predictor or a refresh.
+    ``iters`` counts the corrections (back-substitutions), bounded by ``max_iter``.
+    """
+    M = bs.M
+    y = y_lu = y_pred
+    r = bs.jacobian(y)
+    M[-1] = wt
+    g = float(wt @ (y - y_base)) - h
+    res = math.sqrt(float(r @ r) + g * g)
+    if not math.isfinite(res):
+        return _Corrected(y, (float("inf"),), 0, "not-converged",
+                          "non-finite residual at the predictor", None, None, y_lu, 0)
+    hist = [res]
+    lu, piv, rcond = _factor(M)
+    if lu is None:
+        return _Corrected(y, tuple(hist), 0, "singular", f"augmented Jacobian singular at "
+                          f"iteration 0 (LU pivot ratio {rcond:.2g})", None, None, y_lu, 0)
+    rhs = np.empty(bs.N)
+    refreshes = 0
+    it = 0
+    while True:
+        if res <= tol:
+            return _Corrected(y, tuple(hist), it, "converged",
+                              f"converged in {it} iterations ({refreshes} Jacobian refreshes), "
+                              f"residual {res:.3g} <= tol {tol:.3g}", lu, piv, y_lu, refreshes)
+        if it == max_iter:
+            break
+        rhs[:-1] = r
+        rhs[-1] = g
+        d, _info = _getrs(lu, piv, rhs)
+        if not math.isfinite(float(d @ d)):
+            return _Corrected(y, tuple(hist), it, "singular", f"non-finite correction at "
+                              f"iteration {it}", lu, piv, y_lu, refreshes)
+        step = 1.0
+        for _ in range(12):
+            y_try = y - step * d
+            r = bs.residual(y_try)
+            g = float(wt @ (y_try - y_base)) - h
+            res_try = math.sqrt(float(r @ r) + g * g)
+            if math.isfinite(res_try):
+                break
+            step *= 0.5
+        else:
+            return _Corrected(y, tuple(hist), it, "not-converged", f"non-finite residual "
+                              f"along the corrector step at iteration {it}", lu, piv, y_lu,
+                              refreshes)
+        y = y_try
+        it += 1
+        hist.append(res_try)
+        if res_try > diverge * max(hist[0], tol):
+            return _Corrected(y, tuple(hist), it, "not-converged", f"corrector diverged "
+                              f"(residual {res_try:.3g} at iteration {it})", lu, piv, y_lu,
+                              refreshes)
+        if step * math.sqrt(float(d @ d)) <= 4 * EPS * (1 + math.sqrt(float(y @ y))) \
+                and res_try > tol:
+            return _Corrected(y, tuple(hist), it, "not-converged", f"corrector stagnated at "
+                              f"residual {res_try:.3g} > tol {tol:.3g} (round-off floor?)",
+                              lu, piv, y_lu, refreshes)
+        rate, res = res_try / res, res_try
+        if res > tol and it < max_iter and (
+                rate > _CHORD_RATIO
+                or math.log(tol / res) / math.log(rate) > max_iter - it):
+            r = bs.jacobian(y)
+            M[-1] = wt
+            g = float(wt @ (y - y_base)) - h
+            lu, piv, rcond = _factor(M)
+            if lu is None:
+                return _Corrected(y, tuple(hist), it, "singular", f"augmented Jacobian "
+                                  f"singular at iteration {it} (LU pivot ratio {rcond:.2g})",
+                                  None, None, y, refreshes)
+            y_lu = y
+            refreshes += 1
+    return _Corrected(y, tuple(hist), max_iter, "not-converged",
+                      f"no convergence in {max_iter} iterations (residual {res:.3g} > tol "
+                      f"{tol:.3g})", lu, piv, y_lu, refreshes)
+
+
+def _bordered_tangent(lu, piv, wnorm, N):
+    """Unit (W-norm) solution of [J; w^T] t = e_N from LU factors, or None (non-finite/zero)."""
+    e = np.zeros(N)
+    e[-1] = 1.0
+    t, info = _getrs(lu, piv, e)
+    nt = wnorm(t) if info == 0 else float("nan")
+    if not (nt > 0 and math.isfinite(nt)):
+        return None
+    return t / nt
+
+
 def continue_hopf(problem: HopfProblem, start: HopfPoint, free: Sequence[str],
                   bounds: Mapping | None = None, *, step: float = 0.05,
                   max_step: float | None = None, min_step: float | None = None,
@@ -1194,11 +1396,39 @@ def continue_hopf(problem: HopfProblem, start: HopfPoint, free: Sequence[str],
 
     The unknowns are y = (x, v_re, v_im, omega, p1, p2); the 3n + 2 augmented equations
     define a curve. Arclength is measured on (x, omega, p1, p2) (the eigenvector, whose scale
-    is fixed by the normalisation, is left out). At each step: tangent t from
-    [J; (W t_prev)^T] t = e (the null vector of J oriented like the previous one), predictor
-    y + h t, Newton corrector on the augmented system plus (W t).(y - y_k) = h. The step is
-    halved when the corrector fails or the tangent turns by more than ~37 degrees, and grown
-    by 1.5 (up to ``max_step``) after a corrector that converged in <= 3 iterations.
+    is fixed by the normalisation, is left out). A step from y_k with unit tangent t:
+
+    * predictor y_k + h t + (h^2 / 2) kappa, kappa = (t - t_prev) / h_prev the tangent's
+      turning rate over the last step (none on the first step and after a change of the
+      normalisation vector c). It only sets the corrector's starting point: the point is
+      defined by the augmented system and the hyperplane (W t).(y - y_k) = h.
+    * chord (Shamanskii) corrector on that bordered system (:func:`_chord_correct`): the
+      bordered Jacobian [J; (W t)^T] is evaluated and factorised once, at the predictor;
+      an iteration costs a residual-only evaluation and a back-substitution; J is
+      re-evaluated and refactorised at the current iterate only when the residual contracts
+      by less than 4 per iteration, or too slowly to reach ``tol`` within ``max_corrector``.
+      Convergence is tested on the true residual 2-norm of the full bordered system: every
+      accepted point satisfies it to ``tol``.
+    * tangent at the new point from the corrector's last factorisation,
+      [J(y_lu); (W t)^T] t_new = e_N, y_lu the predictor or the last refresh point (the
+      chord tangent: no extra evaluation; its error, O(|y_new - y_lu|), only steers the
+      next predictor and the turn test). Where the sign of its p1 component is in doubt (a
+      sign change, or a component within ``_FOLD_SAFETY`` times an error estimate, turning
+      rate times |y_new - y_lu|) the exact tangent at y_new replaces it, so the fold test
+      compares exact signs.
+
+    Exact tangents (J evaluated at the point) are used at the start (a null vector of J by
+    the bordered system with border e_p1, else e_p2, else by SVD, then refined with the
+    border W t), after a change of c, on a bound, and in the fold location. Folds are
+    located by the Illinois method on the exact tangent's p1 component, with Newton's
+    corrector (:func:`_newton`) at each trial arclength; bound points by Newton's method
+    in the other free parameter with the bounded one fixed on the bound, from the quadratic
+    arc through the step's end points; both to ``tol``.
+
+    The step is halved when the corrector fails or the tangent turns by more than ~37
+    degrees, and grown by 1.5 (up to ``max_step``) after a corrector that converged in <= 4
+    iterations without a Jacobian refresh (a predictor well inside the chord method's fast
+    contraction range, where Newton's method needs <= 3 iterations).
 
     Parameters
     ----------
@@ -1216,7 +1446,7 @@ def continue_hopf(problem: HopfProblem, start: HopfPoint, free: Sequence[str],
     direction : +1 or -1: the sign of the initial tangent component in p1 (in p2 if the
         start is a fold in p1).
     tol : corrector tolerance on the residual 2-norm.
-    max_corrector : corrector iteration limit.
+    max_corrector : corrector iteration limit (corrections per step, chord or Newton).
     stop_tol : arclength resolution of a "stop" event.
     eigenvalues : compute the pencil's eigenvalues at every point (one eigensolve each).
     """
@@ -1255,12 +1485,14 @@ def continue_hopf(problem: HopfProblem, start: HopfPoint, free: Sequence[str],
     n = problem.n
     N = 3 * n + 3
     ip = {f1: 3 * n + 1, f2: 3 * n + 2}
+    i1 = ip[f1]
+    box_idx = [(ip[nm], lo, hi) for nm, (lo, hi) in box.items()]
     W = np.ones(N)
     W[n:3 * n] = 0.0
     resjac = problem._aug(free_idx)
 
     def wdot(a, b):
-        return float(np.dot(W * a, b))
+        return float((W * a) @ b)
 
     def wnorm(a):
         return math.sqrt(max(wdot(a, a), 0.0))
@@ -1272,28 +1504,34 @@ def continue_hopf(problem: HopfProblem, start: HopfPoint, free: Sequence[str],
         y[n:2 * n], y[2 * n:3 * n] = v.real, v.imag
         return y, np.concatenate([v.real, v.imag])
 
-    def tangent(y, c, t_prev, J_ext=None):
-        """Unit (W-norm) tangent at y oriented like t_prev; J_ext = [J(y); W t_prev] if known."""
-        if J_ext is not None:
-            rhs = np.zeros(N)
-            rhs[-1] = 1.0
-            t, _rc = _lu_solve(J_ext, rhs)
-            nt = 0.0 if t is None else wnorm(t)
-            return None if nt == 0 else t / nt
-        _r, J = resjac(y, p_fixed, c)
-        if t_prev is None:
-            t, _s = _null_vector(J)
-            t = t.real
-        else:
-            rhs = np.zeros(N)
-            rhs[-1] = 1.0
-            t, _rc = _lu_solve(np.vstack([J, W * t_prev]), rhs)
-            if t is None:
-                return None
+    def tangent(y, t_prev, fresh=True):
+        """Exact unit (W-norm) tangent at y oriented like t_prev.
+
+        With t_prev None (the start): a null vector of J, from the bordered system with the
+        border e_p1 (nonsingular when the tangent has a p1 component, e.g. at a point located
+        in p2), else e_p2, else by SVD; its orientation is arbitrary. ``fresh=False`` reuses
+        the Jacobian in ``bs.M`` (already evaluated at y).
+        """
+        if fresh:
+            bs.jacobian(y)
+        if t_prev is not None:
+            bs.M[-1] = W * t_prev
+            lu, piv, _rc = _factor(bs.M)
+            return None if lu is None else _bordered_tangent(lu, piv, wnorm, N)
+        for k in (ip[f1], ip[f2]):
+            bs.M[-1] = 0.0
+            bs.M[-1, k] = 1.0
+            lu, piv, _rc = _factor(bs.M)
+            t = None if lu is None else _bordered_tangent(lu, piv, wnorm, N)
+            if t is not None:
+                return t
+        t, _s = _null_vector(bs.M[:-1])
+        t = t.real
         nt = wnorm(t)
         return None if nt == 0 else t / nt
 
-    def correct(y_base, t, h, c):
+    def newton_correct(y_base, t, h):
+        """Newton's corrector (exact Jacobian at every iterate), for the fold location."""
         y_pred = y_base + h * t
         wt = W * t
 
@@ -1303,9 +1541,28 @@ def continue_hopf(problem: HopfProblem, start: HopfPoint, free: Sequence[str],
 
         return _newton(rj, y_pred, tol, max_corrector, diverge=1e3)
 
+    def exact_tangent_from(J_ext):
+        """Unit tangent from the bordered Jacobian [J(y); (W t_prev)^T] at a Newton point."""
+        rhs = np.zeros(N)
+        rhs[-1] = 1.0
+        t, _rc = _lu_solve(J_ext, rhs)
+        nt = 0.0 if t is None else wnorm(t)
+        return None if nt == 0 else t / nt
+
+    base_params = dict(zip(problem.names, (float(v) for v in p_fixed)))
+
     def point(y, hist, iters, msg=""):
-        return _make_point(problem, y, p_fixed, (f1, f2), free_idx, hist, iters, "converged",
-                           msg, eigenvalues=eigenvalues, rates=False)
+        params = dict(base_params)
+        params[f1], params[f2] = float(y[ip[f1]]), float(y[ip[f2]])
+        x = y[:n].copy()
+        eigs = None
+        if eigenvalues:
+            eigs = problem.eigenvalues(x, _full_params(p_fixed, free_idx, y, n))
+        return HopfPoint(parameters=params, free=(f1, f2), omega=float(y[3 * n]),
+                         eigenvector=_canonical(y[n:2 * n] + 1j * y[2 * n:3 * n]), x=x,
+                         residual=float(hist[-1]), residual_history=tuple(hist),
+                         iterations=iters, status="converged", message=msg,
+                         eigenvalues=eigs, crossing_rate=None)
 
     def outcome(status, message):
         return HopfCurve(free=(f1, f2), points=tuple(points), events=tuple(events),
@@ -1315,13 +1572,15 @@ def continue_hopf(problem: HopfProblem, start: HopfPoint, free: Sequence[str],
     y = np.concatenate([start.x, v0.real, v0.imag, [start.omega],
                         [start.parameters[f1]], [start.parameters[f2]]])
     y, c = norm_c(y)
+    bs = _Bordered(resjac, p_fixed, c)
     points = [point(y, (start.residual,), 0, "start")]
     events: list = []
-    t = tangent(y, c, None)
+    t = tangent(y, None)
     if t is None or not np.all(np.isfinite(t)):
         return outcome("singular", "no tangent at the start point")
     # the start must be a regular point: the bordered system must be nonsingular
-    if tangent(y, c, t) is None:
+    t = tangent(y, t, fresh=False)
+    if t is None:
         return outcome("singular", "singular augmented Jacobian at the start (a branch point "
                                    "or a degenerate Hopf point)")
     lead = ip[f1] if abs(t[ip[f1]]) > 1e-8 else ip[f2]
@@ -1334,12 +1593,17 @@ def continue_hopf(problem: HopfProblem, start: HopfPoint, free: Sequence[str],
             return outcome("stopped", f"stop predicate fired at the start: {why}")
 
     y_start, t_start = y.copy(), t.copy()
+    wt_start = W * t_start
     h = float(step)
     accepted = 0
     cos_max = 0.8
 
-    def locate_bound(y_in, y_out):
-        """Point on the first bound crossed between y_in (inside) and y_out (outside)."""
+    def locate_bound(y_in, y_out, t_in, t_out, h_io):
+        """Point on the first bound crossed between y_in (inside) and y_out (outside).
+
+        Newton's method in the other free parameter (the bounded one fixed on the bound),
+        from the quadratic arc through y_in with tangents t_in, t_out at arclength 0, h_io.
+        """
         best = None
         for name, (lo, hi) in box.items():
             a, b = y_in[ip[name]], y_out[ip[name]]
@@ -1350,7 +1614,15 @@ def continue_hopf(problem: HopfProblem, start: HopfPoint, free: Sequence[str],
                         best = (s, name, edge)
         s, name, edge = best
         other = f2 if name == f1 else f1
-        yg = y_in + s * (y_out - y_in)
+        k = ip[name]
+        kappa = (t_out - t_in) / h_io
+        s *= h_io                     # arclength of the chord's crossing; one Newton step on
+        a_s = t_in[k] + s * kappa[k]  # the arc's k-component for the arc's own crossing
+        if a_s != 0:
+            s_arc = s - (y_in[k] + s * t_in[k] + 0.5 * s * s * kappa[k] - edge) / a_s
+            if 0 <= s_arc <= 2 * h_io:
+                s = s_arc
+        yg = y_in + s * t_in + (0.5 * s * s) * kappa
         p_b = p_fixed.copy()
         p_b[problem._index[name]] = edge
         one = problem._aug((problem._index[other],))
@@ -1368,12 +1640,12 @@ def continue_hopf(problem: HopfProblem, start: HopfPoint, free: Sequence[str],
         side = 0
         for _ in range(60):
             s = (a_s * gb - b_s * ga) / (gb - ga)
-            ys, sh, sit, sst, _m, Jx = correct(y0, t0, s, c)
-            ts = tangent(ys, c, t0, Jx) if sst == "converged" else None
+            ys, sh, sit, sst, _m, Jx = newton_correct(y0, t0, s)
+            ts = exact_tangent_from(Jx) if sst == "converged" else None
             if ts is None:
                 break
             yf, fh, fit, tf = ys, sh, sit, ts
-            gs = ts[ip[f1]]
+            gs = ts[i1]
             if abs(gs) <= 1e-13 or (b_s - a_s) <= 1e-15 * max(1.0, h0):
                 break
             if np.sign(gs) == np.sign(ga):
@@ -1386,12 +1658,22 @@ def continue_hopf(problem: HopfProblem, start: HopfPoint, free: Sequence[str],
                 if side == 1:
                     ga *= 0.5
                 side = 1
-        return point(yf, fh, fit, f"fold in {f1} (tangent component {tf[ip[f1]]:.2g})")
+        return point(yf, fh, fit, f"fold in {f1} (tangent component {tf[i1]:.2g})")
 
+    kappa = None          # (t_k - t_{k-1}) / h_{k-1}: curvature of the last step
     while accepted < int(max_steps):
-        y_new, hist, it, st, msg, Jx = correct(y, t, h, c)
+        wt = W * t
+        y_pred = y + h * t if kappa is None else y + h * t + (0.5 * h * h) * kappa
+        cr = _chord_correct(bs, y_pred, y, wt, h, tol, max_corrector)
+        y_new, hist, it, st, msg = cr.y, cr.hist, cr.iters, cr.status, cr.message
         ok = st == "converged" and wnorm(y_new - (y + h * t)) <= 2 * h
-        t_new = tangent(y_new, c, t, Jx) if ok else None
+        t_new = _bordered_tangent(cr.lu, cr.piv, wnorm, N) if ok else None
+        if t_new is not None:
+            # exact tangent where the chord tangent's p1 sign is in doubt (fold test)
+            g0, g1 = t[i1], t_new[i1]
+            err = _FOLD_SAFETY * wnorm(t_new - t) / h * wnorm(y_new - cr.y_lu)
+            if (g0 > 0) != (g1 > 0) or abs(g1) <= err:
+                t_new = tangent(y_new, t)
         if ok and (t_new is None or wdot(t, t_new) < cos_max):
             ok = False
         if not ok:
@@ -1406,10 +1688,10 @@ def continue_hopf(problem: HopfProblem, start: HopfPoint, free: Sequence[str],
 
         # ends of the requested ranges: replace the step's end by the point on the bound
         hit = None
-        if any(not lo <= y_new[ip[nm]] <= hi for nm, (lo, hi) in box.items()):
-            yb, bh, bit, bst, bmsg, name, edge = locate_bound(y, y_new)
+        if any(not lo <= y_new[k] <= hi for k, lo, hi in box_idx):
+            yb, bh, bit, bst, bmsg, name, edge = locate_bound(y, y_new, t, t_new, h)
             side = "upper" if edge == box[name][1] else "lower"
-            tb = tangent(yb, c, t) if bst == "converged" else None
+            tb = tangent(yb, t) if bst == "converged" else None
             if tb is None:
                 events.append(HopfCurveEvent("bound", len(points) - 1, points[-1], name,
                                              f"{side} bound {name} = {edge:g} crossed, but "
@@ -1421,6 +1703,7 @@ def continue_hopf(problem: HopfProblem, start: HopfPoint, free: Sequence[str],
             h_eff = wdot(t, yb - y)
             hit = (name, edge, side)
 
+        kappa_step = (t_new - t) / h_eff if h_eff > 0 else np.zeros(N)
         pt = point(y_new, hist, it, "" if hit is None else
                    f"on the {hit[2]} bound {hit[0]} = {hit[1]:g}")
         if stop is not None:
@@ -1429,10 +1712,11 @@ def continue_hopf(problem: HopfProblem, start: HopfPoint, free: Sequence[str],
                 s_lo, s_hi, inside, outside, why_last = 0.0, h_eff, None, pt, str(why)
                 while s_hi - s_lo > stop_tol:
                     s = 0.5 * (s_lo + s_hi)
-                    ys, sh, sit, sst, _m, _J = correct(y, t, s, c)
-                    if sst != "converged":
+                    cs = _chord_correct(bs, y + s * t + (0.5 * s * s) * kappa_step, y, wt, s,
+                                        tol, max_corrector)
+                    if cs.status != "converged":
                         break
-                    ps_ = point(ys, sh, sit)
+                    ps_ = point(cs.y, cs.hist, cs.iters)
                     w_ = stop(ps_)
                     if w_:
                         s_hi, outside, why_last = s, ps_, str(w_)
@@ -1446,7 +1730,7 @@ def continue_hopf(problem: HopfProblem, start: HopfPoint, free: Sequence[str],
                                           f"{why_last}")
 
         # fold in p1: sign change of the tangent's p1 component
-        g0, g1 = t[ip[f1]], t_new[ip[f1]]
+        g0, g1 = t[i1], t_new[i1]
         if g0 != 0 and g1 != 0 and np.sign(g0) != np.sign(g1):
             fp = locate_fold(y, t, h_eff, g0, g1, (y_new, hist, it, t_new))
             points.append(fp)
@@ -1465,16 +1749,18 @@ def continue_hopf(problem: HopfProblem, start: HopfPoint, free: Sequence[str],
         points.append(pt)
         # closed curve: back at the start, having passed its normal plane
         if accepted >= 3 and wnorm(y_new - y_start) <= h \
-                and np.dot(W * t_start, y_start - y) > 0 >= np.dot(W * t_start, y_start - y_new):
+                and float(wt_start @ (y_start - y)) > 0 >= float(wt_start @ (y_start - y_new)):
             return outcome("closed", f"the curve closed on its start after {accepted} steps")
 
-        y, t = y_new, t_new
-        if np.linalg.norm(y[n:2 * n] + 1j * y[2 * n:3 * n]) > 2.0:
+        y, t, kappa = y_new, t_new, kappa_step
+        vr, vi = y[n:2 * n], y[2 * n:3 * n]
+        if float(vr @ vr + vi @ vi) > 4.0:
             y, c = norm_c(y)
-            t2 = tangent(y, c, t)
+            bs.set_c(c)
+            t2 = tangent(y, t)
             if t2 is None:
                 return outcome("singular", f"singular augmented Jacobian after {accepted} steps")
-            t = t2
-        if it <= 3:
+            t, kappa = t2, None       # the eigenvector's scale changed: a linear predictor
+        if it <= 4 and cr.refreshes == 0:
             h = min(1.5 * h, max_step)
     return outcome("max-steps", f"stopped after max_steps = {max_steps} steps")
