@@ -13,6 +13,7 @@ from __future__ import annotations
 import casadi as ca
 import numpy as np
 import pytest
+import scipy.linalg
 import sympy as sp
 
 from aeroflutter.solvers.hopf import (HopfProblem, continue_hopf, detect_crossings,
@@ -514,3 +515,104 @@ def test_bad_input_raises_value_error_naming_things():
         HopfProblem(x, [a], ca.vertcat(a * x[0], z * x[1]))
     with pytest.raises(ValueError, match="duplicate parameter names: `a`"):
         HopfProblem(x, ca.SX.sym("p", 2), x, names=("a", "a"))
+
+
+def test_batched_samples_equal_single_samples():
+    """The vectorised classification of a batch of eigenvalue sets (_samples) gives exactly
+    what the one-at-a-time _sample gives: counts, ordered pair real/imaginary parts, ordered
+    real eigenvalues and the test functions (random spectra with real eigenvalues, pairs,
+    ties and a pair at re_tol)."""
+    from aeroflutter.solvers.hopf import _sample, _samples
+
+    rng = np.random.default_rng(3)
+    sets = []
+    for k in range(40):
+        re = rng.standard_normal(3)
+        im = np.abs(rng.standard_normal(3)) + 0.1
+        reals = rng.standard_normal(4)
+        if k % 7 == 0:
+            re[1] = re[0]                       # tie between two pairs
+        if k % 5 == 0:
+            reals[:] = 0.0                      # all on the axis
+        lam = np.concatenate([re + 1j * im, re - 1j * im, reals])
+        sets.append(rng.permutation(lam))
+    sets.append(np.zeros(10, complex))           # no pair at all
+    batch = _samples(sets, 0.0, 1e-9)
+    for lam, b in zip(sets, batch):
+        a = _sample(lambda _v: lam, None, 0.0, 1e-9)
+        assert a.count == b.count and a.psi == b.psi and a.psi_r == b.psi_r
+        np.testing.assert_array_equal(a.pair_re, b.pair_re)
+        np.testing.assert_array_equal(a.pair_im, b.pair_im)
+        np.testing.assert_array_equal(a.real_re, b.real_re)
+
+
+def test_data_inputs_and_bind_share_the_compiled_functions():
+    """A problem with ``data`` (fixed numeric inputs, never free): the Brusselator with a as
+    data. Its Hopf point is b = 1 + a^2 (exact), located to 1e-10 for the data value bound;
+    bind() gives another data value without a rebuild (the same compiled objects) and the
+    other exact answer; the named parameters exclude the data, and bad data is refused."""
+    x, b, a = ca.SX.sym("x", 2), ca.SX.sym("b"), ca.SX.sym("a")
+    F = ca.vertcat(a - (b + 1) * x[0] + x[0] ** 2 * x[1], b * x[0] - x[0] ** 2 * x[1])
+    pr = HopfProblem(x, [b], F, data=a, data_values=[1.0])
+    assert pr.names == ("b",)
+    aug = pr._aug((0,))
+    for av in (1.0, 2.0):
+        prb = pr.bind([av])
+        np.testing.assert_array_equal(prb.data_values, [av])
+        hp = locate_hopf(prb, [av, (1 + av ** 2 + 0.3) / av], {"b": 1 + av ** 2 + 0.3}, "b")
+        assert hp.status == "converged"
+        assert hp["b"] == pytest.approx(1 + av ** 2, abs=1e-10)
+        assert hp.omega == pytest.approx(av, abs=1e-10)
+        assert prb._aug((0,)) is aug and prb._lin is pr._lin
+    with pytest.raises(ValueError, match="data_values"):
+        pr.bind([1.0, 2.0])
+    with pytest.raises(ValueError, match="data_values"):
+        HopfProblem(x, [b], F, data=a)
+    with pytest.raises(ValueError, match="`data_values` given without `data`"):
+        HopfProblem(x, [b], F, data_values=[1.0])
+    with pytest.raises(ValueError, match="other than"):
+        HopfProblem(x, [b], F)                     # a is neither a parameter nor data
+
+
+def test_pencil_eigenvalues_standard_and_qz_paths():
+    """_pencil_eig: a well-conditioned B is solved as B^-1 A (eigenvalues equal QZ's to
+    1e-12 relative, eigenvectors satisfy A v = lambda B v to 1e-12); a singular B goes to QZ,
+    whose infinite eigenvalue the callers drop (HopfProblem.eigenvalues)."""
+    from aeroflutter.solvers.hopf import _pencil_eig
+
+    rng = np.random.default_rng(5)
+    A = rng.standard_normal((6, 6))
+    B = np.eye(6) + 0.2 * rng.standard_normal((6, 6))
+    lam, V = _pencil_eig(A, B, vectors=True)
+    ref = scipy.linalg.eigvals(A, B)
+    d = np.abs(lam[:, None] - ref[None, :])
+    assert d.min(axis=1).max() <= 1e-12 * np.abs(ref).max()
+    assert np.abs(A @ V - (B @ V) * lam).max() <= 1e-12 * np.abs(lam).max() * 10
+    Bs = B.copy()
+    Bs[:, -1] = 0.0                                 # singular mass-like matrix
+    lam_s = _pencil_eig(A, Bs)
+    assert np.sum(~np.isfinite(lam_s)) >= 1
+    np.testing.assert_allclose(np.sort_complex(lam_s[np.isfinite(lam_s)]),
+                               np.sort_complex(scipy.linalg.eigvals(A, Bs)[np.isfinite(
+                                   scipy.linalg.eigvals(A, Bs))]), rtol=1e-10)
+
+
+def test_buffered_function_shapes_and_errors():
+    """BufferedFunction returns column-major matrices in their shape, scalar and vector
+    inputs of any array shape with the right size, and refuses a sparse output, a wrong
+    input size and a wrong input count, naming the function and input."""
+    from aeroflutter.casadi_buffers import BufferedFunction
+
+    a, s = ca.SX.sym("a", 2), ca.SX.sym("s")
+    f = ca.Function("f", [a, s], [ca.horzcat(a, s * a, a + 1), s * ca.sum1(a)], ["a", "s"],
+                    ["M", "y"])
+    M, y = BufferedFunction(f)(np.array([[1.0], [2.0]]), 3.0)
+    np.testing.assert_array_equal(M, [[1, 3, 2], [2, 6, 3]])
+    assert y.shape == (1, 1) and y[0, 0] == 9.0
+    with pytest.raises(ValueError, match="'a' of 'f' needs 2 values"):
+        BufferedFunction(f)([1.0, 2.0, 3.0], 1.0)
+    with pytest.raises(ValueError, match="takes 2 inputs"):
+        BufferedFunction(f)([1.0, 2.0])
+    g = ca.Function("g", [a], [ca.diag(a)])          # sparse 2 x 2
+    with pytest.raises(ValueError, match="sparse"):
+        BufferedFunction(g)

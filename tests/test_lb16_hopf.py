@@ -22,7 +22,9 @@ from scipy.optimize import brentq, linear_sum_assignment
 
 from aeroflutter.cli import main
 from aeroflutter.models.lb16 import LB16
-from aeroflutter.models.lb16_hopf import (L1_NOTE, LB16Hopf, find_hopf_points, hopf_curve,
+from aeroflutter.models.lb16_parameters import LBOptions
+from aeroflutter.models.lb16_hopf import (L1_NOTE, LB16Hopf, _FastTracker, _Tracker,
+                                          find_hopf_points, hopf_curve,
                                           hopf_problem)
 from aeroflutter.models.lb16_regions import boundaries_omega_mu
 from aeroflutter.solvers.hopf import HopfProblem, first_lyapunov, locate_hopf
@@ -49,12 +51,14 @@ def searches():
 
 # -- the problem in named parameters -----------------------------------------------------------
 @pytest.mark.parametrize("system", SYSTEMS)
-def test_problem_linearisation_equals_stability(system):
+@pytest.mark.parametrize("spec", [(10.0, 0.3, 0.6, 20.0), (12.0, 0.35, 0.8, 50.0)])
+def test_problem_linearisation_equals_stability(system, spec):
     """The problem's pencil (A, B) at the model's fixed point has the eigenvalues of
     LB16.stability (both from exact AD Jacobians of the same generated function, one via the
     symbolic p(lam) assembly: agreement to 1e-12 relative of the spectral radius, i.e.
-    round-off of a 16 x 16 (generalized) eigensolve)."""
-    m = _model()
+    round-off of a 16 x 16 (generalized) eigensolve). The second model (another M, so other
+    Table 1 numbers) reuses the first one's compiled functions: the numbers enter as data."""
+    m = LB16.from_spec(*spec)
     problem, setup, bp = hopf_problem(m, system)
     fp = m.find_fixed_point()
     # the same root of eq. (22) (Newton here, Brent in LB16) to round-off
@@ -69,6 +73,73 @@ def test_problem_linearisation_equals_stability(system):
     assert dist[i, j].max() <= 1e-12 * np.abs(ref).max()
     assert problem.has_mass == (system == "full")
     assert problem.names[:4] == ("theta0", "omega_bar", "mu", "U_xi")
+
+
+def test_compiled_functions_are_shared_across_parameter_sets():
+    """Two models with the same readings share one compiled structure (p(lam, data), Hopf
+    problems, sweeps): a new parameter set costs no CasADi build. Other readings (here
+    chord_force) get their own, and a bound problem evaluates its own model's numbers."""
+    a, b = LB16Hopf(_model()), LB16Hopf(LB16.from_spec(14.0, 0.4, 1.0, 80.0))
+    assert a._st is b._st
+    sw = (1.0, 1.0, 0.0, 0.0)
+    pa, pb = a.problem(sw), b.problem(sw)
+    assert pa._aug_cache is pb._aug_cache and pa._lin is pb._lin
+    assert not np.array_equal(pa.data_values, pb.data_values)
+    np.testing.assert_array_equal(pb.data_values, b.model.p)
+    other = LB16Hopf(_model(options=LBOptions(chord_force="standard")))
+    assert other._st is not a._st
+
+
+def test_fast_tracker_follows_the_robust_branch():
+    """The fast route's compiled Newton sweep (one call for the grid, one mapped call for
+    refinement points) gives the robust tracker's roots of eq. (22) to 1e-12 rad, the same
+    live switches and eigenvalues to 1e-9 relative of the spectral radius (B^-1 A of the
+    generated explicit form against the QZ pencil), along the 31-point fast grid at
+    (10 deg, 0.6). That grid exercises both special paths: the first root is 4.7 deg from
+    theta0 (Newton from theta0 is refused, the coarse scan finds it) and the branch jumps by
+    1.7 deg near mu = 10 (kept because it is the nearest root). No robust fallback runs."""
+    setup = LB16Hopf(_model(), "full")
+    fixed = setup.merged()
+    fixed.pop("mu")
+    us = np.linspace(0.0, math.log(5000.0), 31)
+    mids = 0.5 * (us[:-1] + us[1:])
+    fast, robust = _FastTracker(setup, fixed), _Tracker(setup, fixed)
+    fast.batch(us)
+    fast.batch(mids)
+    assert fast.fallbacks == 0
+    thetas = []
+    for u in np.concatenate([us, mids]):
+        a, b = fast(u), robust(u)
+        assert abs(a.theta - b.theta) <= 1e-12
+        assert np.array_equal(a.switches, b.switches) and a.region == b.region
+        la, lb = fast.eigs(u), robust.eigs(u)
+        d = np.abs(la[:, None] - lb[None, :])
+        i, j = linear_sum_assignment(d)
+        assert d[i, j].max() <= 1e-9 * np.abs(lb).max()
+        thetas.append(a.theta)
+    jumps = np.abs(np.diff([fast(u).theta for u in us]))
+    assert jumps.max() > math.radians(1.5)            # the jump really is on this grid
+    assert abs(fast(us[0]).theta - math.radians(10.0)) > math.radians(4.0)
+
+
+@pytest.mark.parametrize("case", list(HOPF_CASES))
+@pytest.mark.parametrize("system", SYSTEMS)
+def test_fast_route_finds_the_robust_events(searches, case, system):
+    """find_hopf_points(fast=True) (31-point grid, compiled sweeps, no bisection below a
+    quarter of the spacing) finds the robust search's events: the same kinds, directions,
+    regions and boundaries, Hopf mu to 1e-9 relative (both Newton-located to 1e-12 on the
+    augmented residual, from different brackets) and boundary mu to 1e-9 (Brent to 1e-13
+    from different brackets), and the same flutter boundary and status."""
+    ref = searches[(case, system)]
+    fast = find_hopf_points(_model(*case), system, fast=True)
+    assert fast.status == ref.status
+    assert [(e.kind, e.direction, e.region, e.region_above, e.boundary) for e in fast.events] \
+        == [(e.kind, e.direction, e.region, e.region_above, e.boundary) for e in ref.events]
+    for e, r in zip(fast.events, ref.events):
+        if e.kind in ("hopf", "boundary"):
+            assert e.mu == pytest.approx(r.mu, rel=1e-9)
+    assert fast.mu == pytest.approx(ref.mu, rel=1e-9)
+    assert fast.evaluations < ref.evaluations / 3
 
 
 def test_u_star_tie_and_calculation_point_follow_symbolically():

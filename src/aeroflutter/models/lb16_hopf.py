@@ -318,6 +318,10 @@ class _Structure:
                     t = t - step
                 R, _dR = f.residual(t, p, self.o)
                 x = f.state(t, p, self.o)
+                self._root_fun = BufferedFunction(ca.Function(
+                    "lb16_fast_root", [guess, self.lam, self.data],
+                    [ca.densify(e) for e in (t, step, x)], ["theta_guess", "lam", "p_model"],
+                    ["theta", "last_step", "x"], {"cse": True}))
                 sw = f.switches(x, p, self.o)
                 if self.system == "full":
                     J = f.rhs_explicit(x, p, self.o, sw)[1]
@@ -333,6 +337,12 @@ class _Structure:
                 self._fast[key] = BufferedFunction(self._fast_fun.mapaccum("lb16_fast_sweep",
                                                                            key))
         return self._fast[key]
+
+    def fast_root(self) -> BufferedFunction:
+        """The fast step's root alone: (theta_guess, lam, p_model) -> (theta, last_step, x)
+        (no switches, no Jacobian; for locating boundary events)."""
+        self.fast_step()
+        return self._root_fun
 
     def fast_map(self, n: int) -> BufferedFunction:
         """The compiled fast step mapped over ``n`` independent points (one guess each)."""
@@ -569,12 +579,18 @@ class LB16Hopf:
 
     def boundary_function(self, k: int, bp: BranchPoint) -> float:
         """Signed distance of ``bp`` to the discontinuity surface of switch ``k``."""
+        return self.boundary_value_of_state(k, bp.x)
+
+    def boundary_value_of_state(self, k: int, x) -> float:
+        """Signed distance of a fixed-point state ``x`` to the surface of switch ``k``:
+        |x9|/CN_alpha - alpha_1 (f10 branch), |x13| - alpha_1 (stall), |x9| - C_N1
+        (vortex)."""
         if k == 0:
-            return abs(bp.x[8]) / self._CN_alpha - self._alpha_1
+            return float(abs(x[8]) / self._CN_alpha - self._alpha_1)
         if k == 1:
-            return bp.x13_minus_alpha1
+            return float(abs(x[12]) - self._alpha_1)
         if k == 2:
-            return bp.x9_minus_CN1
+            return float(abs(x[8]) - self._C_N1)
         raise ValueError(f"no boundary function for switch {k}")
 
     # -- linearisation ---------------------------------------------------------------------
@@ -776,6 +792,7 @@ class _Tracker:
         self.fixed = fixed
         self.us: list = []          # sorted ln(mu) evaluated
         self.points: dict = {}      # u -> BranchPoint | None
+        self._theta: dict = {}      # u -> its theta | None
         self.evals = 0
 
     def _near(self, u: float) -> float | None:
@@ -784,22 +801,25 @@ class _Tracker:
             return None
         k = bisect.bisect_left(self.us, u)
         cands = [self.us[j] for j in (k - 1, k) if 0 <= j < len(self.us)
-                 and self.points[self.us[j]] is not None]
+                 and self._theta[self.us[j]] is not None]
         if not cands:
             return None
-        return self.points[min(cands, key=lambda v: abs(v - u))].theta
+        return self._theta[min(cands, key=lambda v: abs(v - u))]
 
-    def __call__(self, u: float) -> BranchPoint | None:
-        u = float(u)
-        if u in self.points:
-            return self.points[u]
-        near = self._near(u)
-        vals = dict(self.fixed, mu=math.exp(u))
-        bp = self.setup.fixed_point(vals, near=near)
+    def _store(self, u, bp):
+        """Record the point at ``u``: a BranchPoint, None, or (fast route) a raw root tuple
+        (u, theta, p, x, s) turned into a BranchPoint when asked for."""
         self.evals += 1
         bisect.insort(self.us, u)
         self.points[u] = bp
-        return bp
+        self._theta[u] = None if bp is None else (bp[1] if isinstance(bp, tuple) else bp.theta)
+
+    def __call__(self, u: float) -> BranchPoint | None:
+        u = float(u)
+        if u not in self.points:
+            vals = dict(self.fixed, mu=math.exp(u))
+            self._store(u, self.setup.fixed_point(vals, near=self._near(u)))
+        return self.points[u]
 
     def eigs(self, u: float) -> np.ndarray:
         bp = self(u)
@@ -810,6 +830,12 @@ class _Tracker:
     def solve(self, vals: dict, near: float) -> BranchPoint | None:
         """The fixed point at ``vals`` nearest ``near`` (used to locate boundary events)."""
         return self.setup.fixed_point(vals, near=near)
+
+    def boundary_value(self, k: int, vals: dict, near: float) -> float:
+        """Signed distance to switch ``k``'s surface of the fixed point at ``vals`` nearest
+        ``near`` (NaN when there is none)."""
+        bp = self.solve(vals, near)
+        return math.nan if bp is None else self.setup.boundary_function(k, bp)
 
 
 class _FastTracker(_Tracker):
@@ -845,15 +871,19 @@ class _FastTracker(_Tracker):
         lam[self._i_mu] = np.exp(us)
         return lam
 
-    def _point(self, u, theta, p, x, sw) -> BranchPoint:
+    def _point(self, u, theta, p, x, sw) -> tuple:
+        """A found root, kept raw: the BranchPoint is built only when asked for."""
+        return (u, theta, p, x, sw)
+
+    def _branch_point(self, raw) -> BranchPoint:
+        u, theta, p, x, sw = raw
         vals = dict(self.fixed, mu=math.exp(u))
         vals = {n: vals[n] for n in self.setup.names}
-        return self.setup._classify(vals, x, p, theta=theta, roots=1, switches=sw)
+        return self.setup._classify(vals, np.array(x), np.array(p), theta=theta, roots=1,
+                                    switches=np.array(sw))
 
     def _store(self, u, bp, lam=None):
-        self.evals += 1
-        bisect.insort(self.us, u)
-        self.points[u] = bp
+        super()._store(u, bp)
         if lam is not None:
             self._eig[u] = lam
 
@@ -899,39 +929,39 @@ class _FastTracker(_Tracker):
             return None
         return self._accept(u, self._newton(u, 0.5 * (br[0] + br[1])), ref, *br)
 
-    def _one(self, u, ref):
-        """Evaluate and store the point at ``u`` from reference root ``ref``."""
+    def _one(self, u, ref) -> float | None:
+        """Evaluate and store the point at ``u`` from reference root ``ref``; its theta."""
         got = None if ref is None else self._nearest(u, ref)
         if got is None:
             self.fallbacks += 1
             bp = self.setup.fixed_point(dict(self.fixed, mu=math.exp(u)), near=ref)
             self._store(u, bp)
-            return bp
-        bp, J = got
-        self._store(u, bp, np.linalg.eigvals(J))
-        return bp
+        else:
+            self._store(u, got[0], np.linalg.eigvals(got[1]))
+        return self._theta[u]
 
     def sweep(self, us) -> None:
         """Evaluate the grid ``us`` (increasing ln(mu)) by compiled Newton sweeps."""
         us = [float(u) for u in us]
         n = len(us)
         st, data = self.setup._st, self.setup._data
-        bp = self._one(us[0], float(self._lam0[self.setup._i_theta0]))
+        theta0 = float(self._lam0[self.setup._i_theta0])
+        t = self._one(us[0], theta0)
         k = 0
         while k < n - 1:
-            if bp is None:          # no root here: later points start from scratch
+            if t is None:           # no root here: the next point starts from theta0
                 k += 1
-                bp = self._one(us[k], float(self._lam0[self.setup._i_theta0]))
+                t = self._one(us[k], theta0)
                 continue
             rest = us[k + 1:]
             cols = rest + [rest[-1]] * (n - 1 - len(rest))      # one compiled size
             th, _R, step, P, X, SW, J = st.fast_step(n - 1)(
-                bp.theta, self._lam(cols), np.repeat(data[:, None], n - 1, axis=1))
+                t, self._lam(cols), np.repeat(data[:, None], n - 1, axis=1))
             th, step = th.ravel(), step.ravel()
             m = len(rest)
             J = J[:, :m].T.reshape(m, 16, 16).transpose(0, 2, 1)
             conv = np.isfinite(th[:m]) & (np.abs(step[:m]) <= _FAST_THETA_TOL)
-            prev = np.concatenate([[bp.theta], th[:m - 1]])
+            prev = np.concatenate([[t], th[:m - 1]])
             good = conv & (np.abs(th[:m] - prev) <= math.radians(_WINDOW_DEG))
             j = 0
             while j < m:
@@ -948,20 +978,26 @@ class _FastTracker(_Tracker):
             if j == m:
                 return
             k += j + 1
-            ref = float(th[j - 1]) if j else bp.theta
-            bp = self._one(us[k], ref)
+            t = self._one(us[k], float(th[j - 1]) if j else t)
 
     def __call__(self, u: float) -> BranchPoint | None:
         u = float(u)
-        if u in self.points:
-            return self.points[u]
-        return self._one(u, self._near(u))
+        if u not in self.points:
+            self._one(u, self._near(u))
+        bp = self.points[u]
+        if isinstance(bp, tuple):
+            bp = self.points[u] = self._branch_point(bp)
+        return bp
 
     def eigs(self, u: float) -> np.ndarray:
+        u = float(u)
+        lam = self._eig.get(u)
+        if lam is not None:
+            return lam
         bp = self(u)
         if bp is None:
             return np.array([np.nan + 0j])
-        lam = self._eig.get(float(u))
+        lam = self._eig.get(u)
         return self.setup.eigenvalues(bp) if lam is None else lam
 
     def batch(self, values) -> list:
@@ -1009,7 +1045,16 @@ class _FastTracker(_Tracker):
         if got is None:
             self.fallbacks += 1
             return self.setup.fixed_point(vals, near=near)
-        return got[0]
+        return self._branch_point(got[0])
+
+    def boundary_value(self, k: int, vals: dict, near: float) -> float:
+        t, step, x = self.setup._st.fast_root()(near, self._lam([math.log(vals["mu"])]),
+                                                self.setup._data)
+        t, step = float(t[0, 0]), float(step[0, 0])
+        if not (math.isfinite(t) and abs(step) <= _FAST_THETA_TOL
+                and abs(t - near) <= math.radians(_WINDOW_DEG)):
+            return super().boundary_value(k, vals, near)
+        return self.setup.boundary_value_of_state(k, x[:, 0])
 
 
 def _lyapunov(problem, hp):
@@ -1209,8 +1254,7 @@ def _classify(setup: LB16Hopf, tracker: _Tracker, cr, tol, lyapunov) -> HopfEven
             k = changed[0]
 
             def g(u):
-                bp = tracker.solve(dict(tracker.fixed, mu=math.exp(u)), near=a.theta)
-                return math.nan if bp is None else setup.boundary_function(k, bp)
+                return tracker.boundary_value(k, dict(tracker.fixed, mu=math.exp(u)), a.theta)
 
             ga, gb = setup.boundary_function(k, a), setup.boundary_function(k, b)
             if ga * gb < 0:

@@ -1034,6 +1034,33 @@ def _sample(fn_eigs, value, re_tol, imag_tol) -> _Sample:
                    float(reals[0]) if reals.size else -math.inf)
 
 
+def _samples(lams, re_tol, imag_tol) -> list:
+    """:func:`_sample` of several eigenvalue sets at once (vectorised when they have the same
+    size and are all finite, as from a batched evaluation; the same results)."""
+    try:
+        L = np.asarray(lams, dtype=complex)
+    except ValueError:          # ragged
+        L = None
+    if L is None or L.ndim != 2 or not L.size or not np.all(np.isfinite(L)):
+        return [_sample(lambda _v, lam=lam: lam, None, re_tol, imag_tol) for lam in lams]
+    cplx = np.abs(L.imag) > imag_tol * np.maximum(1.0, np.abs(L))
+    up = cplx & (L.imag > 0)
+    count = np.sum(L.real > re_tol, axis=1)
+    pr = np.where(up, L.real, -np.inf)
+    order = np.argsort(-pr, axis=1, kind="stable")
+    pr = np.take_along_axis(pr, order, 1)
+    pi = np.take_along_axis(L.imag, order, 1)
+    rr = -np.sort(-np.where(cplx, -np.inf, L.real), axis=1)
+    npair, nreal = up.sum(axis=1), (~cplx).sum(axis=1)
+    out = []
+    for i in range(L.shape[0]):
+        a, b = int(npair[i]), int(nreal[i])
+        out.append(_Sample(int(count[i]), pr[i, :a], pi[i, :a], rr[i, :b], 0,
+                           float(pr[i, 0]) if a else -math.inf,
+                           float(rr[i, 0]) if b else -math.inf))
+    return out
+
+
 def _fast_changes(samples: dict, min_width: float, re_tol: float) -> np.ndarray:
     """Midpoints of the intervals between sorted samples where a critical test function
     (psi, psi_r) changes fast compared with its distance from re_tol: L h / 2 >= min |f - re_tol|
@@ -1144,8 +1171,7 @@ def detect_crossings(fn_eigs: Callable, grid_values: Sequence, refine: bool = Tr
         if len(lams) != len(new):
             raise ValueError(f"`batch` returned {len(lams)} results for {len(new)} values")
         budget["left"] -= len(new)
-        for v, lam in zip(new, lams):
-            samples[v] = _sample(lambda _v, lam=lam: lam, v, re_tol, imag_tol)
+        samples.update(zip(new, _samples(lams, re_tol, imag_tol)))
 
     get_many(g)
 
@@ -1161,11 +1187,9 @@ def detect_crossings(fn_eigs: Callable, grid_values: Sequence, refine: bool = Tr
         """(count change, [changed pair order k], [changed real order k])."""
         pk, rk = [], []
         if sa.pair_re.size == sb.pair_re.size:
-            pk = [k for k in range(sa.pair_re.size)
-                  if (sa.pair_re[k] > re_tol) != (sb.pair_re[k] > re_tol)]
+            pk = np.flatnonzero((sa.pair_re > re_tol) != (sb.pair_re > re_tol)).tolist()
         if sa.real_re.size == sb.real_re.size:
-            rk = [k for k in range(sa.real_re.size)
-                  if (sa.real_re[k] > re_tol) != (sb.real_re[k] > re_tol)]
+            rk = np.flatnonzero((sa.real_re > re_tol) != (sb.real_re > re_tol)).tolist()
         return sb.count - sa.count, pk, rk
 
     # 2. bracket every change
