@@ -541,6 +541,7 @@ def test_batched_samples_equal_single_samples():
     for lam, b in zip(sets, batch):
         a = _sample(lambda _v: lam, None, 0.0, 1e-9)
         assert a.count == b.count and a.psi == b.psi and a.psi_r == b.psi_r
+        assert a.pair_pos == b.pair_pos and a.real_pos == b.real_pos
         np.testing.assert_array_equal(a.pair_re, b.pair_re)
         np.testing.assert_array_equal(a.pair_im, b.pair_im)
         np.testing.assert_array_equal(a.real_re, b.real_re)

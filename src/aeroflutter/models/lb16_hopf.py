@@ -245,8 +245,10 @@ class _Structure:
         self.lam = ca.vertcat(*syms)
         self.data = data
         self.p_expr = ca.vertcat(*entries)
-        self.p_fun = ca.Function("lb16_p_of_lam", [self.lam, data], [self.p_expr],
-                                 ["lam", "p_model"], ["p"])
+        self.p_fun = BufferedFunction(ca.Function(
+            "lb16_p_of_lam", [self.lam, data], [ca.densify(self.p_expr)], ["lam", "p_model"],
+            ["p"]))
+        self.switches_fun = BufferedFunction(model._switches)
         self._problems: dict = {}
         self._residual_maps: dict = {}
         self._o_cols: dict = {}
@@ -444,7 +446,7 @@ class LB16Hopf:
     def p(self, values) -> np.ndarray:
         """The generated parameter vector (29) at named values (mapping or ``lam`` vector)."""
         lam = self._lam_vector(values)
-        return np.asarray(self._st.p_fun(lam, self._data)).ravel()
+        return self._st.p_fun(lam, self._data)[0].ravel()
 
     def symbolic(self) -> tuple[list, ca.SX, ca.SX]:
         """(scalar symbols, their column ``lam``, p(lam)): the generated parameter vector as
@@ -569,7 +571,7 @@ class LB16Hopf:
 
     def _classify(self, vals, x, p, *, theta, roots, switches=None) -> BranchPoint:
         m = self.model
-        s = (np.asarray(m._switches(x=x, p=p, o=m.o)["s"]).ravel() if switches is None
+        s = (self._st.switches_fun(x, p, m.o)[0].ravel() if switches is None
              else switches)
         d9 = float(abs(x[8]) - self._C_N1)
         d13 = float(abs(x[12]) - self._alpha_1)

@@ -301,16 +301,20 @@ class HopfProblem:
             ["x", "p"], ["F", "A", "B"]))
         self._prod = ca.Function(f"{name}_prod", [x, lam, ur, ui], [F, Aur, Aui, Bur, Bui],
                                  ["x", "p", "ur", "ui"], ["F", "Aur", "Aui", "Bur", "Bui"])
-        dx, dp = kind.sym("dx", n), kind.sym("dp", lam.size1())
+        # directional derivatives in x and the named parameters only (never the data)
+        named = self.lam
+        dx, dp = kind.sym("dx", n), kind.sym("dp", m)
 
         def ddir(e):
-            return ca.jtimes(e, x, dx) + ca.jtimes(e, lam, dp)
+            return ca.jtimes(e, x, dx) + ca.jtimes(e, named, dp)
 
         self._dir = BufferedFunction(ca.Function(
             f"{name}_dir", [x, lam, ur, ui, dx, dp],
-            [ca.densify(e) for e in (ddir(Aur), ddir(Aui), ddir(Bur), ddir(Bui),
-                                     ca.jacobian(F, lam))],
-            ["x", "p", "ur", "ui", "dx", "dp"], ["dAur", "dAui", "dBur", "dBui", "jac_F_p"]))
+            [ca.densify(e) for e in (ddir(Aur), ddir(Aui), ddir(Bur), ddir(Bui))],
+            ["x", "p", "ur", "ui", "dx", "dp"], ["dAur", "dAui", "dBur", "dBui"]))
+        self._jac_F_p = BufferedFunction(ca.Function(
+            f"{name}_jac_F_p", [x, lam], [ca.densify(ca.jacobian(F, named))], ["x", "p"],
+            ["jac_F_p"]))
 
     # -- construction helpers ------------------------------------------------------------------
     def _function(self, name, ins, outs, in_names, out_names):
@@ -716,7 +720,7 @@ def _full_params(p_fixed, free_idx, y, n):
 def _crossing_rate(problem, x, p, v, omega, free, A, B) -> dict | None:
     """d Re(lambda)/d(parameter) of the critical eigenvalue, along the fixed-point branch
     (A, B: the linearisation at x, p)."""
-    n, m = problem.n, p.size
+    m = problem.m
     lam = 1j * omega
     # left eigenvector: w^H (A - lam B) = 0  <=>  (A - lam B)^H w = 0
     w, _s = _null_vector((A - lam * B).conj().T)
@@ -724,7 +728,7 @@ def _crossing_rate(problem, x, p, v, omega, free, A, B) -> dict | None:
     if abs(denom) < 1e-14 * np.linalg.norm(w) * np.linalg.norm(B @ v):
         return None
     out = {}
-    Fp = problem._dir(x, p, v.real, v.imag, np.zeros(n), np.zeros(m))[4]
+    Fp = problem._jac_F_p(x, p)[0]
     for name in free:
         i = problem._index[name]
         dp = np.zeros(m)
@@ -732,7 +736,7 @@ def _crossing_rate(problem, x, p, v, omega, free, A, B) -> dict | None:
         xa, _r = _lu_solve(A, -Fp[:, i])
         if xa is None:
             return None
-        dAr, dAi, dBr, dBi, _ = problem._dir(x, p, v.real, v.imag, xa, dp)
+        dAr, dAi, dBr, dBi = problem._dir(x, p, v.real, v.imag, xa, dp)
         dAv = dAr.ravel() + 1j * dAi.ravel()
         dBv = dBr.ravel() + 1j * dBi.ravel()
         out[name] = float((np.vdot(w, dAv - lam * dBv) / denom).real)
@@ -1016,6 +1020,8 @@ class _Sample:
     dropped: int
     psi: float = -math.inf   # the critical pair's real part (-inf: no pair)
     psi_r: float = -math.inf  # the largest real eigenvalue (-inf: none)
+    pair_pos: tuple = ()     # pair_re > re_tol, as Python booleans (cheap comparisons)
+    real_pos: tuple = ()     # real_re > re_tol
 
 
 def _sample(fn_eigs, value, re_tol, imag_tol) -> _Sample:
@@ -1031,7 +1037,8 @@ def _sample(fn_eigs, value, re_tol, imag_tol) -> _Sample:
     pair_re = up.real[order]
     return _Sample(count, pair_re, up.imag[order], reals, dropped,
                    float(pair_re[0]) if pair_re.size else -math.inf,
-                   float(reals[0]) if reals.size else -math.inf)
+                   float(reals[0]) if reals.size else -math.inf,
+                   tuple((pair_re > re_tol).tolist()), tuple((reals > re_tol).tolist()))
 
 
 def _samples(lams, re_tol, imag_tol) -> list:
@@ -1051,13 +1058,14 @@ def _samples(lams, re_tol, imag_tol) -> list:
     pr = np.take_along_axis(pr, order, 1)
     pi = np.take_along_axis(L.imag, order, 1)
     rr = -np.sort(-np.where(cplx, -np.inf, L.real), axis=1)
-    npair, nreal = up.sum(axis=1), (~cplx).sum(axis=1)
+    npair, nreal = up.sum(axis=1).tolist(), (~cplx).sum(axis=1).tolist()
+    ppos, rpos = (pr > re_tol).tolist(), (rr > re_tol).tolist()
     out = []
-    for i in range(L.shape[0]):
-        a, b = int(npair[i]), int(nreal[i])
+    for i, (a, b) in enumerate(zip(npair, nreal)):
         out.append(_Sample(int(count[i]), pr[i, :a], pi[i, :a], rr[i, :b], 0,
                            float(pr[i, 0]) if a else -math.inf,
-                           float(rr[i, 0]) if b else -math.inf))
+                           float(rr[i, 0]) if b else -math.inf,
+                           tuple(ppos[i][:a]), tuple(rpos[i][:b])))
     return out
 
 
@@ -1186,10 +1194,10 @@ def detect_crossings(fn_eigs: Callable, grid_values: Sequence, refine: bool = Tr
     def changes(sa: _Sample, sb: _Sample):
         """(count change, [changed pair order k], [changed real order k])."""
         pk, rk = [], []
-        if sa.pair_re.size == sb.pair_re.size:
-            pk = np.flatnonzero((sa.pair_re > re_tol) != (sb.pair_re > re_tol)).tolist()
-        if sa.real_re.size == sb.real_re.size:
-            rk = np.flatnonzero((sa.real_re > re_tol) != (sb.real_re > re_tol)).tolist()
+        if len(sa.pair_pos) == len(sb.pair_pos) and sa.pair_pos != sb.pair_pos:
+            pk = [k for k, (u, v) in enumerate(zip(sa.pair_pos, sb.pair_pos)) if u != v]
+        if len(sa.real_pos) == len(sb.real_pos) and sa.real_pos != sb.real_pos:
+            rk = [k for k, (u, v) in enumerate(zip(sa.real_pos, sb.real_pos)) if u != v]
         return sb.count - sa.count, pk, rk
 
     # 2. bracket every change
