@@ -445,6 +445,15 @@ def test_cli_hopf_json_layout(capsys):
         assert [e["flutter"] for e in d["events"]] == [False, True]
     assert out["delta_mu"] == pytest.approx(MU_S_REF - MU_F_REF, rel=1e-8)
     assert out["rel_delta_mu"] == pytest.approx((MU_S_REF - MU_F_REF) / MU_F_REF, rel=1e-8)
+    # --fast: the quick route locates the same boundaries (Newton to 1e-12 from other
+    # brackets: 1e-9 relative) with the same events
+    rc = main(["lb", "hopf", "--theta0-deg", "10", "--mach", "0.3", "--omega-bar", "0.6",
+               "--json", "--fast"])
+    fast = json.loads(capsys.readouterr().out)
+    assert rc == 0
+    for system in ("full", "simplified"):
+        assert fast[system]["mu"] == pytest.approx(out[system]["mu"], rel=1e-9)
+        assert [e["kind"] for e in fast[system]["events"]] == ["boundary", "hopf"]
 
 
 @pytest.mark.parametrize("argv, needle", [

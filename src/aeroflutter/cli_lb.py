@@ -203,7 +203,7 @@ def cmd_hopf(args):
     out = {"full": None, "simplified": None, "delta_mu": None, "rel_delta_mu": None}
     searches = {}
     for system in _systems(args):
-        res = find_hopf_points(model, system, (lo, hi), u_star=u_mode)
+        res = find_hopf_points(model, system, (lo, hi), u_star=u_mode, fast=args.fast)
         searches[system] = res
         fl = res.flutter
         events = []
@@ -268,7 +268,7 @@ def cmd_hopf_curve(args):
     model, u_mode = _hopf_model(args, lo)
     system = args.system
     res = hopf_curve(model, system, (w_lo, w_hi), step=args.step, mu_range=(lo, hi),
-                     fill=not args.no_fill, u_star=u_mode)
+                     fill=not args.no_fill, u_star=u_mode, fast=args.fast)
     rows = [r.to_dict() for r in res.table]
     if args.json:
         _print_json({"model": "lb16", "parameters": model.params.as_dict(),
@@ -534,6 +534,10 @@ def _hopf_arguments(p, omega_bar=True):
                    help="structure: x_theta, r_theta, a_h, zeta_xi, zeta_theta, c [m], "
                         "a_sound [m/s]")
     _option_argument(p)
+    p.add_argument("--fast", action="store_true",
+                   help="the quick search route: 31-point grid in ln(mu), compiled fixed-point "
+                        "sweeps, Newton from brackets a quarter of the spacing wide (same "
+                        "located values; narrow features between grid points can be missed)")
     p.add_argument("--json", action="store_true", help="print one JSON object")
 
 
