@@ -9,7 +9,9 @@ generic Hopf core :mod:`aeroflutter.solvers.hopf` (spec ``shared/spec/lb16.md``,
   vector ``lam`` holds **named** structural and flow parameters (:data:`NAMED_PARAMETERS`);
   the generated parameter vector ``p`` (29 entries) is assembled from them symbolically, so
   every derivative the Newton solver and the first Lyapunov coefficient use is exact
-  (CasADi AD through the generated functions).
+  (CasADi AD through the generated functions). The model's other numbers (Table 1 row,
+  numeric readings) enter the compiled functions as data inputs, so the functions depend
+  on the readings only and are built once per process (:class:`_Structure`).
 
   - Under the default U* tie of spec item 16 (``u_star="tied"``) the named parameter is the
     plunge reduced speed ``U_xi`` and U* = omega_bar U_xi follows omega_bar symbolically
