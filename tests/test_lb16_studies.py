@@ -12,7 +12,7 @@ from aeroflutter.models.lb16 import LB16
 from aeroflutter.models.lb16_hopf import find_hopf_points
 from aeroflutter.models.lb16_parameters import LBOptions
 from aeroflutter.models.lb16_studies import (ALTERNATIVES, NOT_VARIED, find_hopf_in_omega_bar,
-                                             sensitivity)
+                                             reading_effects, sensitivity)
 
 
 def _json(capsys, argv):
@@ -57,6 +57,66 @@ def test_sensitivity_covers_every_reading():
                 ("tau_v", "1.0")):
         assert by[key].mu_f == pytest.approx(rows[0].mu_f, rel=1e-9)
     assert abs(by[("f16", "printed")].d_mu_f) > 1.0
+
+
+@pytest.fixture(scope="module")
+def effects10():
+    """reading_effects at theta0 = 10 deg, M = 0.3 (region 1), two omega_bar, mu in 5..100."""
+    return reading_effects(10.0, 0.3, (0.85, 0.6), mu_range=(5.0, 100.0))
+
+
+def test_reading_effects_defaults_match_find_hopf_points(effects10):
+    """The defaults rows (fast route) equal find_hopf_points' robust route at the same point.
+    Both end in Newton on the augmented system to 1e-12 in its residual, so the mu agree to
+    ~1e-11 relative (observed 5e-11); 1e-9 leaves a margin of ~20 over that and is far
+    below any change a reading makes here (> 5e-4 relative for every reading that acts)."""
+    assert effects10.omega_bars == (0.6, 0.85)
+    assert [r.reading for r in effects10.rows[:2]] == ["defaults", "defaults"]
+    assert len(effects10.rows) == 2 * (len(ALTERNATIVES) + 1)
+    for row in effects10.rows[:2]:
+        model = LB16.from_spec(10.0, 0.3, row.omega_bar, 5.0)
+        for system, mu in (("full", row.mu_f), ("simplified", row.mu_s)):
+            ref = find_hopf_points(model, system, (5.0, 100.0), lyapunov=False)
+            assert ref.status == "ok" and mu == pytest.approx(ref.mu, rel=1e-9)
+        assert row.status_f == row.status_s == "ok" and row.region_f == row.region_s == 1
+        assert row.diff_mu == row.mu_f - row.mu_s
+        assert row.delta_mu == abs(row.diff_mu) and row.rel_delta_mu == row.delta_mu / row.mu_f
+
+
+def test_reading_effects_inert_reading(effects10):
+    """tau_v = 1.0 is inert (ALTERNATIVES: x11 decoupled and zero at a fixed point): the same
+    searches on the same equations, so equal to rounding; 1e-9 relative as above."""
+    table = effects10.by_reading()
+    assert list(table)[0] == "defaults" and len(table) == len(ALTERNATIVES) + 1
+    for w, base in table["defaults"].items():
+        r = table["tau_v=1.0"][w]
+        assert (r.option, r.value) == ("tau_v", 1.0) and r.omega_bar == w
+        for attr in ("mu_f", "mu_s", "diff_mu", "rel_delta_mu"):
+            assert getattr(r, attr) == pytest.approx(getattr(base, attr), rel=1e-9)
+        assert (r.region_f, r.region_s, r.status_f) == (base.region_f, base.region_s, "ok")
+    # a reading that does move it (spec item 9), so the comparison is not vacuous
+    assert table["c27=included"][0.85].mu_f < 0.95 * table["defaults"][0.85].mu_f
+
+
+def test_reading_effects_failed_search_gives_none():
+    """theta0 = 18 deg, omega_bar = 0.9: unstable at mu = 5000 under the defaults, so no
+    flutter boundary: None entries with the search's status, never NaN."""
+    r = reading_effects(18.0, 0.3, [0.9]).rows[0]
+    assert r.option is None and r.status_f == "unstable-at-end"
+    assert (r.mu_f, r.diff_mu, r.delta_mu, r.rel_delta_mu, r.region_f) == (None,) * 5
+
+
+@pytest.mark.parametrize("omega_bars, kwargs, needle", [
+    ((), {}, "`omega_bars` is empty"),
+    ((0.6, 0.0), {}, "`omega_bars` must be finite and > 0"),
+    ((-0.5,), {}, "`omega_bars` must be finite and > 0"),
+    ((float("nan"),), {}, "`omega_bars` must be finite and > 0"),
+    (("a",), {}, "`omega_bars` must be numbers"),
+    ((0.6,), {"mu_range": (100.0, 5.0)}, "`mu_range`"),
+])
+def test_reading_effects_bad_input(omega_bars, kwargs, needle):
+    with pytest.raises(ValueError, match=needle):
+        reading_effects(10.0, 0.3, omega_bars, **kwargs)
 
 
 def test_cli_region_map_json(capsys, tmp_path):

@@ -18,6 +18,8 @@ Built on :mod:`aeroflutter.models.lb16_hopf` (Hopf points and curves) and
 * :func:`max_real_vs_mu` - the largest real part of a complex pair along mu (Figs. 13-17 b-d).
 * :func:`sensitivity` - the Hopf mu of both systems under the defaults and under each
   single-reading change (:data:`ALTERNATIVES`), sorted by |change of mu_f|.
+* :func:`reading_effects` - the same readings at several omega_bar (fast Hopf route), for
+  the report's "reading that would move it" of each Section 5.3 claim.
 
 Under the default U* tie (spec item 16) U* = omega_bar U_xi follows omega_bar, with
 U_xi = 3.8 M/0.3.
@@ -57,6 +59,8 @@ ALTERNATIVES = (
     ("eta", 1.0, "spec item 6: no chord-force recovery loss"),
     ("tau_v", 1.0, "spec item 13: expected inert (x11 decoupled and zero at a fixed point)"),
 )
+#: the note of the defaults row of :func:`sensitivity` and :func:`reading_effects`
+DEFAULTS_NOTE = "defaults of shared/spec/lb16.md"
 #: readings not varied, and why
 NOT_VARIED = {"x_ac": "a number with no alternative named by the paper or the spec (item 2)"}
 
@@ -428,10 +432,15 @@ class SensitivityRow:
         return {k: getattr(self, k) for k in self.__dataclass_fields__}
 
 
-def _hopf_pair(theta0_deg, mach, omega_bar, options, mu_range):
+def _hopf_pair(theta0_deg, mach, omega_bar, options, mu_range, fast=False):
     model = LB16(LBParameters.from_spec(theta0_deg, mach, omega_bar, mu_range[0]), options)
-    return {s: find_hopf_points(model, s, mu_range, lyapunov=False) for s in
+    return {s: find_hopf_points(model, s, mu_range, lyapunov=False, fast=fast) for s in
             ("full", "simplified")}
+
+
+def _options(option, value) -> LBOptions:
+    """The defaults, or the defaults with the single change ``option = value``."""
+    return LBOptions() if option is None else replace(LBOptions(), **{option: value})
 
 
 def sensitivity(theta0_deg, mach, omega_bar, *, mu_range=(1.0, 5000.0)) -> tuple:
@@ -440,8 +449,7 @@ def sensitivity(theta0_deg, mach, omega_bar, *, mu_range=(1.0, 5000.0)) -> tuple
     mr = _range("mu_range", mu_range)
 
     def row(option, value, note, base=None):
-        opts = LBOptions() if option is None else replace(LBOptions(), **{option: value})
-        r = _hopf_pair(theta0_deg, mach, omega_bar, opts, mr)
+        r = _hopf_pair(theta0_deg, mach, omega_bar, _options(option, value), mr)
         f, s = r["full"], r["simplified"]
         dm = rel = None
         if f.mu is not None and s.mu is not None:
@@ -456,14 +464,154 @@ def sensitivity(theta0_deg, mach, omega_bar, *, mu_range=(1.0, 5000.0)) -> tuple
                               d(f.mu, None if base is None else base.mu_f),
                               d(s.mu, None if base is None else base.mu_s), f.status, s.status)
 
-    base = row(None, None, "defaults of shared/spec/lb16.md")
+    base = row(None, None, DEFAULTS_NOTE)
     base = replace(base, d_mu_f=0.0, d_mu_s=0.0)
     rows = [row(o, v, n, base) for o, v, n in ALTERNATIVES]
     rows.sort(key=lambda r: (r.d_mu_f is None, -abs(r.d_mu_f or 0.0)))
     return (base, *rows)
 
 
-__all__ = ["ALTERNATIVES", "FIG12_MU", "NOT_VARIED", "OmegaBarEvent", "OmegaBarSearch",
-           "RegionStudy", "SensitivityRow", "Theta0Row", "find_hopf_in_omega_bar",
-           "flutter_vs_theta0", "mach_family", "max_real_vs_mu", "region_study",
-           "sensitivity"]
+# ---------------------------------------------------------------------------------------------
+# effect of each reading at several omega_bar (the Section 5.3 claims)
+# ---------------------------------------------------------------------------------------------
+@dataclass(frozen=True)
+class ReadingEffect:
+    """Both systems' flutter boundaries under one reading at one omega_bar.
+
+    Attributes
+    ----------
+    option, value, note : the single change from the defaults (``option`` None: defaults).
+    omega_bar : [1].
+    mu_f, mu_s : flutter-boundary mu of the full / simplified system [1]; None unless that
+        search's status is "ok" (``status_f``, ``status_s`` say why).
+    diff_mu : mu_f - mu_s [1], signed (its sign change in omega_bar is where the two Hopf
+        curves intersect); None unless both exist.
+    delta_mu, rel_delta_mu : eq. (23): Delta mu = |mu_f - mu_s| and delta mu = Delta mu /
+        mu_f [1], as in :class:`~aeroflutter.models.lb16_hopf.HopfTableRow` and
+        :class:`SensitivityRow`; None unless both exist.
+    region_f, region_s : region of the fixed point at each flutter boundary (None: none).
+    status_f, status_s : the :func:`~aeroflutter.models.lb16_hopf.find_hopf_points` status.
+    """
+
+    option: str | None
+    value: object
+    note: str
+    omega_bar: float
+    mu_f: float | None
+    mu_s: float | None
+    diff_mu: float | None
+    delta_mu: float | None
+    rel_delta_mu: float | None
+    region_f: int | None
+    region_s: int | None
+    status_f: str
+    status_s: str
+
+    @property
+    def reading(self) -> str:
+        """"defaults" or "option=value"."""
+        return "defaults" if self.option is None else f"{self.option}={self.value}"
+
+    def to_dict(self) -> dict:
+        return {k: getattr(self, k) for k in self.__dataclass_fields__}
+
+
+@dataclass(frozen=True)
+class ReadingEffects:
+    """:class:`ReadingEffect` table of one case: defaults first, then :data:`ALTERNATIVES`
+    in their order, each reading over every ``omega_bars`` value (increasing).
+
+    Attributes
+    ----------
+    theta0_deg, mach : the case. omega_bars : (N,) tuple [1]. mu_range : searched [1].
+    rows : :class:`ReadingEffect` tuple, reading-major.
+    """
+
+    theta0_deg: float
+    mach: float
+    omega_bars: tuple
+    mu_range: tuple
+    rows: tuple
+
+    def by_reading(self) -> dict:
+        """{"defaults" or "option=value": {omega_bar: ReadingEffect}}, in row order."""
+        out: dict = {}
+        for r in self.rows:
+            out.setdefault(r.reading, {})[r.omega_bar] = r
+        return out
+
+    def to_dict(self) -> dict:
+        return {"theta0_deg": self.theta0_deg, "mach": self.mach,
+                "omega_bars": list(self.omega_bars), "mu_range": list(self.mu_range),
+                "rows": [r.to_dict() for r in self.rows]}
+
+
+def _omega_bars(omega_bars) -> tuple:
+    """Sorted distinct floats of ``omega_bars``: non-empty, finite and > 0 (ValueError)."""
+    try:
+        ws = sorted({float(w) for w in omega_bars})
+    except (TypeError, ValueError):
+        raise ValueError(f"`omega_bars` must be numbers, got {omega_bars!r}") from None
+    if not ws:
+        raise ValueError("`omega_bars` is empty: give at least one omega_bar")
+    bad = [w for w in ws if not (math.isfinite(w) and w > 0)]
+    if bad:
+        raise ValueError(f"`omega_bars` must be finite and > 0, got {bad}")
+    return tuple(ws)
+
+
+def _effect(option, value, note, omega_bar, pair) -> ReadingEffect:
+    f, s = pair["full"], pair["simplified"]
+    mf, ms = (r.mu if r.status == "ok" else None for r in (f, s))
+    diff = None if mf is None or ms is None else mf - ms
+    return ReadingEffect(option, value, note, omega_bar, mf, ms, diff,
+                         None if diff is None else abs(diff),
+                         None if diff is None else abs(diff) / mf,
+                         None if mf is None else f.flutter.region,
+                         None if ms is None else s.flutter.region, f.status, s.status)
+
+
+def reading_effects(theta0_deg, mach, omega_bars, *, mu_range=(1.0, 5000.0),
+                    fast=True) -> ReadingEffects:
+    """Both systems' flutter boundaries under the defaults and each :data:`ALTERNATIVES`
+    reading (the list :func:`sensitivity` uses) at every omega_bar of ``omega_bars``.
+
+    Each point is :func:`~aeroflutter.models.lb16_hopf.find_hopf_points` along mu (no
+    Lyapunov coefficients). With ``fast`` (the default) its fast route is used: about 20x
+    quicker, and the located mu is the same to Newton's tolerance (1e-9 relative or better
+    at the report's points); its risk is a crossing missed on the coarser detection grid
+    (see that function).
+
+    Parameters
+    ----------
+    theta0_deg, mach : the case [deg], [1].
+    omega_bars : omega_bar values (non-empty, each finite and > 0; sorted, duplicates
+        dropped) [1].
+    mu_range : (lo, hi) of the mu searches, 0 < lo < hi [1].
+    fast : use the fast route of ``find_hopf_points``.
+
+    Returns
+    -------
+    ReadingEffects
+        A search without an "ok" flutter boundary gives None for that system's mu (and for
+        Delta mu, delta mu, region) with its status kept, never NaN.
+
+    Raises
+    ------
+    ValueError
+        Empty or non-positive ``omega_bars``, bad ``mu_range``.
+    """
+    mr = _range("mu_range", mu_range)
+    ws = _omega_bars(omega_bars)
+    rows = []
+    for option, value, note in ((None, None, DEFAULTS_NOTE), *ALTERNATIVES):
+        opts = _options(option, value)
+        rows += [_effect(option, value, note, w,
+                         _hopf_pair(theta0_deg, mach, w, opts, mr, fast=fast)) for w in ws]
+    return ReadingEffects(float(theta0_deg), float(mach), ws, mr, tuple(rows))
+
+
+__all__ = ["ALTERNATIVES", "DEFAULTS_NOTE", "FIG12_MU", "NOT_VARIED", "OmegaBarEvent",
+           "OmegaBarSearch", "ReadingEffect", "ReadingEffects", "RegionStudy",
+           "SensitivityRow", "Theta0Row", "find_hopf_in_omega_bar", "flutter_vs_theta0",
+           "mach_family", "max_real_vs_mu", "reading_effects", "region_study", "sensitivity"]

@@ -20,7 +20,8 @@ from ..models.lb16 import LB16
 from ..models.lb16_hopf import hopf_curve
 from ..models.lb16_regions import boundaries_omega_mu
 from ..models.lb16_studies import (FIG12_MU, NOT_VARIED, flutter_vs_theta0, mach_family,
-                                   max_real_vs_mu, region_study, sensitivity)
+                                   max_real_vs_mu, reading_effects, region_study,
+                                   sensitivity)
 
 #: (figure, theta0 [deg], region, (omega_bar of panels b-d), (mu range of panels b-d))
 CASES = ((13, 10.0, 1, (0.45, 0.55, 0.65), (5.0, 50.0)),
@@ -32,6 +33,10 @@ FIG12_THETAS = tuple(float(t) for t in range(0, 21))
 #: a second mass ratio for Fig. 12 (at mu = 100 the region-1 curves never reach the flutter
 #: boundary in omega_bar: their mu_f stays below ~70)
 FIG12_MU_ALT = 50.0
+#: omega_bar points (M = 0.3) at which the Section 5.3 claims' own quantities are evaluated
+#: under every reading (:func:`~aeroflutter.models.lb16_studies.reading_effects`)
+CLAIM_POINTS = {10.0: (0.80, 0.85, 0.90), 12.0: (0.40, 0.60, 0.95, 1.20),
+                18.0: (0.40, 0.60, 0.70, 0.90)}
 
 
 def _say(progress, text):
@@ -185,22 +190,180 @@ def section5(out: Path, progress=True) -> list:
                          f"{_f(r.d_mu_f, '+.4f')} | {_f(r.rel_delta_mu, '.4f')} | "
                          f"{_f(r.region_f, 'd')} | {r.note} |")
         lines.append("")
-    lines += claims5(tables, rows12, rows12b, fams, sens, bnd_18=boundaries_omega_mu(
+    effects = {}
+    for th, ws in CLAIM_POINTS.items():
+        _say(progress, f"seed001: readings at the claims' points (theta0 = {th:g} deg)")
+        effects[th] = reading_effects(th, 0.3, ws)
+    lines += claims5(tables, rows12, rows12b, fams, sens, effects, bnd_18=boundaries_omega_mu(
         18.0, 0.3, np.linspace(0.4, 1.2, 33)))
     return lines
 
 
-def _movers(rows, key="rel"):
-    """The two readings that move delta mu (key 'rel') or the region most at one case."""
+def _region_movers(rows):
+    """The readings that move the full system's flutter point to another region (rows of
+    :func:`~aeroflutter.models.lb16_studies.sensitivity`, defaults first)."""
     base = rows[0]
-    if key == "region":
-        ch = [r for r in rows[1:] if r.region_f != base.region_f]
-        return ", ".join(f"{r.option}={r.value} (region {r.region_f})" for r in ch) or "none"
-    scored = [(abs((r.rel_delta_mu or 0) - (base.rel_delta_mu or 0)), r) for r in rows[1:]
-              if r.rel_delta_mu is not None]
-    scored.sort(key=lambda t: -t[0])
-    return ", ".join(f"{r.option}={r.value} (delta mu {base.rel_delta_mu:.3f} -> "
-                     f"{r.rel_delta_mu:.3f})" for _, r in scored[:2])
+    ch = [r for r in rows[1:] if r.region_f != base.region_f]
+    return ", ".join(f"{r.option}={r.value} (region {r.region_f})" for r in ch) or "none"
+
+
+# ---------------------------------------------------------------------------------------------
+# the claims' own quantities under each reading (``at``: {omega_bar: ReadingEffect} of one
+# reading at the case's CLAIM_POINTS)
+# ---------------------------------------------------------------------------------------------
+def _get(at, w, attr):
+    r = at.get(w)
+    return None if r is None else getattr(r, attr)
+
+
+def _list(at, ws, attr, spec=".3f"):
+    return ", ".join(_f(_get(at, w, attr), spec) for w in ws)
+
+
+def _pts(ws):
+    return "(" + ", ".join(f"{w:.2f}" for w in ws) + ")"
+
+
+def _holding(effects, holds):
+    """Readings (not the defaults) under which ``holds(at)`` is true."""
+    return [name for name, at in effects.by_reading().items()
+            if name != "defaults" and holds(at)]
+
+
+def _mover(effects, label, score, show, holds):
+    """The reading that moves one claim's quantity most toward the paper's statement.
+
+    Parameters
+    ----------
+    effects : :class:`~aeroflutter.models.lb16_studies.ReadingEffects` of the claim's case.
+    label : name of the quantity, e.g. "Delta mu(0.40, 0.60)".
+    score : at -> float or None: how far the computed quantity is from the statement
+        (smaller is closer; None: not computable under that reading, e.g. no flutter point).
+    show : at -> text of the quantity's value(s).
+    holds : at -> whether the claim holds on the evaluated points.
+
+    Returns
+    -------
+    str
+        "reading: label = defaults -> reading; holds under ... / no single reading makes
+        it hold".
+        Readings under which the claim holds rank first, then by ``score``.
+    """
+    table = effects.by_reading()
+    base = table.pop("defaults")
+    ok = _holding(effects, holds)
+    cands = [(not holds(at), sc, name, at) for name, at in table.items()
+             if (sc := score(at)) is not None]
+    s0 = score(base)
+    if not cands:
+        return f"no reading gives {label} (defaults: {show(base)})"
+    cands.sort(key=lambda t: t[:2])
+    _, sc, name, at = cands[0]
+    if not ok and s0 is not None and sc >= s0:
+        return f"no single reading moves {label} closer (defaults: {show(base)})"
+    return (f"{name}: {label} = {show(base)} -> {show(at)}; "
+            + (f"holds under {', '.join(ok)}" if ok else "no single reading makes it hold"))
+
+
+def _cross_085(effects):
+    """theta0 = 10, 'Delta mu reaches zero near 0.85': Delta mu(0.85) toward 0; holds when
+    mu_f - mu_s changes sign (or vanishes) across 0.80, 0.85, 0.90."""
+    ws = CLAIM_POINTS[10.0]
+
+    def holds(at):
+        d = [_get(at, w, "diff_mu") for w in ws]
+        return any(a is not None and b is not None and a * b <= 0 for a, b in zip(d, d[1:]))
+
+    return _mover(effects, f"mu_f - mu_s{_pts(ws)}", lambda at: _get(at, 0.85, "delta_mu"),
+                  lambda at: _list(at, ws, "diff_mu", "+.3f"), holds)
+
+
+def _dmu(at, ws):
+    v = [_get(at, w, "delta_mu") for w in ws]
+    return None if any(x is None for x in v) else v
+
+
+def _min_095(effects):
+    """theta0 = 12, 'Delta mu between 0.50 and 1.90, minimum near 0.95': (a) Delta mu(0.95)
+    minus the smallest Delta mu at 0.40, 0.60, 1.20 (< 0: 0.95 the lowest of the four);
+    (b) the excess of Delta mu outside [0.45, 2.0] summed over the four points (the
+    verdict's tolerances), 0 when in range."""
+    ws = CLAIM_POINTS[12.0]
+
+    def low(at):
+        v = _dmu(at, ws)
+        return None if v is None else v[2] - min(v[0], v[1], v[3])
+
+    def excess(at):
+        v = _dmu(at, ws)
+        return None if v is None else sum(max(0.45 - x, 0.0) + max(x - 2.0, 0.0) for x in v)
+
+
+    low_ok = lambda at: low(at) is not None and low(at) < 0  # noqa: E731
+    range_ok = lambda at: excess(at) == 0.0  # noqa: E731
+    both = _holding(effects, lambda at: low_ok(at) and range_ok(at))
+    return ("minimum: " + _mover(effects, "Delta mu(0.95) - min Delta mu(0.40, 0.60, 1.20)",
+                                 low, lambda at: _f(low(at), "+.3f"), low_ok)
+            + ". Range: " + _mover(effects, f"Delta mu{_pts(ws)}", excess,
+                                   lambda at: _list(at, ws, "delta_mu"), range_ok)
+            + ". Both: "
+            + (f"hold under {', '.join(both)}" if both else "no single reading"))
+
+
+def _max_rel_040(effects):
+    """theta0 = 12, 'max delta mu ~ 0.30 at 0.40': |delta mu(0.40) - 0.30|; holds when
+    within 0.05 (the verdict's tolerance) and delta mu(0.40) is the largest of the points."""
+    ws = CLAIM_POINTS[12.0]
+
+    def score(at):
+        v = _get(at, 0.40, "rel_delta_mu")
+        return None if v is None else abs(v - 0.30)
+
+    def holds(at):
+        v = [_get(at, w, "rel_delta_mu") for w in ws]
+        return (score(at) is not None and score(at) <= 0.05
+                and all(x is None or x <= v[0] for x in v[1:]))
+
+    return _mover(effects, f"delta mu{_pts(ws)}", score,
+                  lambda at: _list(at, ws, "rel_delta_mu"), holds)
+
+
+def _onset_090(effects):
+    """theta0 = 18, 'Delta mu grows up to ~0.90, then very rapidly': Delta mu(0.70) /
+    Delta mu(0.40) (smaller: less growth before 0.70); holds when Delta mu increases over
+    0.40, 0.60, 0.70, 0.90 (both systems flutter at 0.90) and grows faster in ln from 0.70
+    to 0.90 than from 0.40 to 0.70 (per unit omega_bar)."""
+    ws = CLAIM_POINTS[18.0]
+
+    def score(at):
+        a, b = _get(at, 0.40, "delta_mu"), _get(at, 0.70, "delta_mu")
+        return None if a is None or b is None or a == 0 else b / a
+
+    def holds(at):
+        v = _dmu(at, ws)
+        if v is None or not all(x < y for x, y in zip(v, v[1:])) or v[0] <= 0:
+            return False
+        return math.log(v[3] / v[2]) / 0.2 > math.log(v[2] / v[0]) / 0.3
+
+    return _mover(effects, f"Delta mu{_pts(ws)}", score,
+                  lambda at: _list(at, ws, "delta_mu", ".3g")
+                  + f" (0.70/0.40: {_f(score(at), '.3g')})", holds)
+
+
+def _min_rel_060(effects, claim):
+    """theta0 = 18, delta mu at 0.60 vs 0.40 (and 0.70). ``claim`` "minimum": 'minimum
+    delta mu at 0.60', score delta mu(0.60) - min(delta mu(0.40), delta mu(0.70)), holds
+    when < 0 (0.60 the lowest of the three); "low": 'delta mu increases toward low
+    omega_bar', score delta mu(0.60) - delta mu(0.40), holds when < 0."""
+    ws = (0.40, 0.60, 0.70) if claim == "minimum" else (0.40, 0.60)
+
+    def score(at):
+        v = [_get(at, w, "rel_delta_mu") for w in ws]
+        return None if any(x is None for x in v) else v[1] - min([v[0], *v[2:]])
+
+    return _mover(effects, f"delta mu{_pts(ws)}", score,
+                  lambda at: _list(at, ws, "rel_delta_mu", ".4f"),
+                  lambda at: score(at) is not None and score(at) < 0)
 
 
 def _runs(th, wf):
@@ -226,12 +389,31 @@ def _arr(res, attr):
     return np.array(out, float)
 
 
-def claims5(tables, rows12, rows12b, fams, sens, bnd_18):
-    """Section 5.2-5.4 statements beside what the model gives."""
+def claims5(tables, rows12, rows12b, fams, sens, effects, bnd_18):
+    """Section 5.2-5.4 statements beside what the model gives.
+
+    ``effects``: {theta0: ReadingEffects at CLAIM_POINTS[theta0]}. A claim that does not
+    hold names the reading moving its own quantity most toward the paper (:func:`_mover`);
+    a claim that holds says "none needed"; region and Fig. 12 claims keep fixed texts."""
+    pts = "; ".join(f"theta0 = {th:g}: " + ", ".join(f"{w:.2f}" for w in ws)
+                    for th, ws in CLAIM_POINTS.items())
     out = ["## Claims of Section 5", "",
-           "Readings that would move a claim: the two readings that change delta mu most at "
-           "omega_bar = 0.6 of the case (sensitivity tables above), or those that move the "
-           "fixed point to another region.", "",
+           "Reading that would move it: for a claim that does not hold, the claim's own "
+           "quantity (named in the cell) under the defaults and under each single-reading "
+           "change of the sensitivity tables, both systems' flutter boundaries searched in "
+           f"mu = 1..5000 (fast route) at the claim's omega_bar points only ({pts}; M = 0.3). "
+           "The cell gives the reading that brings the quantity closest to the paper's "
+           "statement (defaults -> that reading) and every reading under which the claim "
+           "holds on those points (a necessary condition only, the points being few: curves "
+           "intersect = mu_f - mu_s changes sign; a minimum or maximum = the lowest or "
+           "highest of the listed points; a range or a value = within the verdict's "
+           "tolerance; rapid growth from ~0.90 = Delta mu increasing, both systems fluttering "
+           "at 0.90 and ln(Delta mu) growing faster per unit omega_bar over 0.70-0.90 than "
+           "over 0.40-0.70); "
+           "'-': no flutter boundary of a system in mu = 1..5000. 'none needed': the claim "
+           "holds. Region claims name the readings that move the fixed point to another "
+           "region at omega_bar = 0.6; the Fig. 12 claims depend on mu, which the paper does "
+           "not give.", "",
            "| claim (seed 001) | model | verdict | reading that would move it |",
            "|---|---|---|---|"]
     w = np.array([r.omega_bar for r in tables[10.0].table])
@@ -248,54 +430,61 @@ def claims5(tables, rows12, rows12b, fams, sens, bnd_18):
     flips = [float(0.5 * (w[i] + w[i + 1])) for i in range(len(w) - 1)
              if sign[i] * sign[i + 1] < 0]
     r1 = regions(t)
-    row = lambda c, m, v, mv: out.append(f"| {c} | {m} | {v} | {mv} |")  # noqa: E731
+
+    def row(c, m, v, mv=None):
+        """``mv``: fixed text, or a callable giving the claim-specific mover when ``v`` is
+        not "holds..." (None: no per-reading quantity)."""
+        if not isinstance(mv, str):
+            mv = ("none needed" if v.startswith("holds") else
+                  "not evaluated per reading" if mv is None else mv())
+        out.append(f"| {c} | {m} | {v} | {mv} |")
+
     row("theta0 = 10: Hopf curves lie in region 1 for 0.40 <= omega_bar <= 1.20 (5.3.1)",
         f"regions (full, simplified) on the grid: {sorted(r1)}", _yes(r1 == {(1, 1)}),
-        _movers(sens[10.0], "region"))
+        _region_movers(sens[10.0]))
     i = int(np.nanargmax(dm))
     row("max Delta mu at omega_bar = 0.40", f"max Delta mu = {dm[i]:.4f} at {w[i]:.2f}",
         _yes(abs(w[i] - 0.40) < 1e-9) + ("" if abs(w[i] - 0.4) < 1e-9 else
-                                         f" (Delta mu(0.40) = {dm[0]:.4f})"),
-        _movers(sens[10.0]))
+                                         f" (Delta mu(0.40) = {dm[0]:.4f})"))
     j = int(np.nanargmin(dm))
     row("Delta mu reaches zero near omega_bar = 0.85 (curves intersect)",
         f"min Delta mu = {dm[j]:.4f} at {w[j]:.2f}; mu_f - mu_s changes sign at "
         + (", ".join(f"{v:.3f}" for v in flips) or "no grid interval"),
         _yes(any(abs(v - 0.85) <= 0.05 for v in flips))
         + ("" if any(abs(v - 0.85) <= 0.05 for v in flips) else
-           f" (no intersection; closest approach at {w[j]:.2f})"), _movers(sens[10.0]))
+           f" (no intersection; closest approach at {w[j]:.2f})"),
+        lambda: _cross_085(effects[10.0]))
     k = int(np.nanargmax(rel))
     row("max delta mu = 0.40 at omega_bar = 0.40", f"max delta mu = {rel[k]:.4f} at {w[k]:.2f}",
         _yes(abs(w[k] - 0.4) < 1e-9 and abs(rel[k] - 0.40) <= 0.04)
-        + f" (value off by {rel[k] - 0.40:+.3f})", _movers(sens[10.0]))
+        + f" (value off by {rel[k] - 0.40:+.3f})")
     hi = rel[w > 0.80 + 1e-9]
     row("delta mu almost negligible for omega_bar > 0.80", f"max delta mu there = "
-        f"{np.nanmax(hi):.4f}", _yes(np.nanmax(hi) < 0.02) + " (our criterion: < 0.02; the paper gives none)",
-        _movers(sens[10.0]))
+        f"{np.nanmax(hi):.4f}",
+        _yes(np.nanmax(hi) < 0.02) + " (our criterion: < 0.02; the paper gives none)")
     # region 2
     t = tables[12.0]
     dm, rel = _arr(t, "delta_mu"), _arr(t, "rel_delta_mu")
     r2 = regions(t)
     row("theta0 = 12: curves lie in region 2, between the two boundaries (5.3.2)",
         f"regions on the grid: {sorted(r2)}", _yes(r2 == {(2, 2)}),
-        _movers(sens[12.0], "region"))
+        _region_movers(sens[12.0]))
     mu_f12 = np.array([np.nan if r.full.mu is None else r.full.mu for r in t.table])
     row("mu at the Hopf point small at low omega_bar and increasing with omega_bar",
         f"mu_f from {mu_f12[0]:.3f} to {mu_f12[-1]:.3f}, monotonic: "
-        f"{bool(np.all(np.diff(mu_f12) > 0))}", _yes(bool(np.all(np.diff(mu_f12) > 0))),
-        _movers(sens[12.0]))
+        f"{bool(np.all(np.diff(mu_f12) > 0))}", _yes(bool(np.all(np.diff(mu_f12) > 0))))
     j = int(np.nanargmin(dm))
     inside = bool(np.nanmin(dm) >= 0.5 - 0.05 and np.nanmax(dm) <= 1.9 + 0.1)
     row("Delta mu between 0.50 and 1.90, minimum near omega_bar = 0.95",
         f"Delta mu in [{np.nanmin(dm):.3f}, {np.nanmax(dm):.3f}], minimum at {w[j]:.2f}",
         f"range {_yes(inside)}; minimum {_yes(abs(w[j] - 0.95) <= 0.05)}"
         + ("" if abs(w[j] - 0.95) <= 0.05 else f" (at {w[j]:.2f}, {w[j] - 0.95:+.2f})"),
-        _movers(sens[12.0]))
+        lambda: _min_095(effects[12.0]))
     k = int(np.nanargmax(rel))
     row("max delta mu ~ 0.30 at omega_bar = 0.40", f"max delta mu = {rel[k]:.4f} at "
         f"{w[k]:.2f} (delta mu(0.40) = {rel[0]:.4f})",
         _yes(abs(w[k] - 0.4) < 1e-9 and abs(rel[k] - 0.30) <= 0.05)
-        + f" (value off by {rel[k] - 0.30:+.3f})", _movers(sens[12.0]))
+        + f" (value off by {rel[k] - 0.30:+.3f})", lambda: _max_rel_040(effects[12.0]))
     # region 3
     t = tables[18.0]
     dm, rel = _arr(t, "delta_mu"), _arr(t, "rel_delta_mu")
@@ -304,10 +493,10 @@ def claims5(tables, rows12, rows12b, fams, sens, bnd_18):
     wv = w[ok]
     row("theta0 = 18: curves lie in region 3 (5.3.3)",
         f"regions on the grid: {sorted(r3, key=str)}",
-        _yes(all(x in ((3, 3), (3, None)) for x in r3)), _movers(sens[18.0], "region"))
+        _yes(all(x in ((3, 3), (3, None)) for x in r3)), _region_movers(sens[18.0]))
     row("the discontinuity boundaries are outside mu = 1..5000 (Fig. 17a)",
         "boundary points in range: " + ", ".join(f"{bd.name}: {len(bd.x)}" for bd in bnd_18),
-        _yes(all(len(bd.x) == 0 for bd in bnd_18)), _movers(sens[18.0], "region"))
+        _yes(all(len(bd.x) == 0 for bd in bnd_18)), _region_movers(sens[18.0]))
     none_from = next((r.omega_bar for r in t.table if r.full.mu is None), None)
     row("Delta mu grows with omega_bar up to ~0.90, then very rapidly",
         "Delta mu = " + ", ".join(f"{v:.3g}" for v in dm[ok]) + f" at omega_bar = "
@@ -315,17 +504,18 @@ def claims5(tables, rows12, rows12b, fams, sens, bnd_18):
         f"no full-system Hopf point in mu = 1..5000 from omega_bar = {_f(none_from, '.2f')}",
         "partly: grows monotonically and then very rapidly, but the rapid growth starts at "
         f"~{wv[-1]:.2f}, not 0.90" if np.all(np.diff(dm[ok]) > 0) else "does not hold",
-        _movers(sens[18.0]))
+        lambda: _onset_090(effects[18.0]))
     row("minimum Delta mu at omega_bar = 0.40", f"at {wv[int(np.argmin(dm[ok]))]:.2f}",
-        _yes(abs(wv[int(np.argmin(dm[ok]))] - 0.4) < 1e-9), _movers(sens[18.0]))
+        _yes(abs(wv[int(np.argmin(dm[ok]))] - 0.4) < 1e-9))
     kmin = int(np.argmin(rel[ok]))
     row("minimum delta mu at omega_bar = 0.60", f"min delta mu = {rel[ok][kmin]:.4f} at "
         f"{wv[kmin]:.2f}", _yes(abs(wv[kmin] - 0.6) < 1e-9)
         + ("" if abs(wv[kmin] - 0.6) < 1e-9 else f" ({wv[kmin] - 0.6:+.2f})"),
-        _movers(sens[18.0]))
+        lambda: _min_rel_060(effects[18.0], "minimum"))
     row("delta mu increases toward low omega_bar (Fig. 18b)",
         f"delta mu(0.40) = {rel[0]:.4f} vs its minimum {rel[ok][kmin]:.4f}",
-        _yes(kmin > 0 and rel[0] > rel[ok][kmin]), _movers(sens[18.0]))
+        _yes(kmin > 0 and rel[0] > rel[ok][kmin]),
+        lambda: _min_rel_060(effects[18.0], "low"))
     # Figs. 19-20
     f4 = fams[4.0]
     at_low = []
@@ -336,7 +526,7 @@ def claims5(tables, rows12, rows12b, fams, sens, bnd_18):
     row("Fig. 20(a), theta0 = 4 (region 1): max delta mu at low omega_bar",
         "; ".join(f"M = {M:g}: max {v:.3f} at {x:.2f}, regions {sorted(rg, key=str)}"
                   for M, x, v, rg in at_low),
-        _yes(all(x <= 0.45 for _, x, _, _ in at_low)), _movers(sens[10.0]))
+        _yes(all(x <= 0.45 for _, x, _, _ in at_low)))
     f18 = fams[18.0]
     big = []
     for M, res in f18.items():
@@ -346,8 +536,7 @@ def claims5(tables, rows12, rows12b, fams, sens, bnd_18):
     row("Fig. 20(b), theta0 = 18 (region 3): max delta mu sometimes > 1, at large omega_bar",
         "; ".join(f"M = {M:g}: max {v:.3f} at {x:.2f}, regions {sorted(rg)}"
                   for M, x, v, rg in big),
-        _yes(any(v > 1 for _, _, v, _ in big) and all(x >= 0.6 for _, x, _, _ in big)),
-        _movers(sens[18.0]))
+        _yes(any(v > 1 for _, _, v, _ in big) and all(x >= 0.6 for _, x, _, _ in big)))
     # Fig. 12
     for mu, rows in ((FIG12_MU, rows12), (FIG12_MU_ALT, rows12b)):
         th = np.array([r.theta0_deg for r in rows])
