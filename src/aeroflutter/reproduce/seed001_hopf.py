@@ -204,7 +204,10 @@ def _region_movers(rows):
     :func:`~aeroflutter.models.lb16_studies.sensitivity`, defaults first)."""
     base = rows[0]
     ch = [r for r in rows[1:] if r.region_f != base.region_f]
-    return ", ".join(f"{r.option}={r.value} (region {r.region_f})" for r in ch) or "none"
+    return ", ".join(f"{r.option}={r.value} (" + (f"region {r.region_f}" if r.region_f
+                                                    is not None else
+                                                    f"no flutter point: {r.status_f}") + ")"
+                     for r in ch) or "none"
 
 
 # ---------------------------------------------------------------------------------------------
