@@ -264,9 +264,10 @@ def bench_hopf(results):
     mu_ours = res.flutter.mu
     f, sw, x_of = _lb16_lambdified(model)
     i_mu = model.generated.parameter_names.index("mu")
+    # the machine's speed drifts over seconds: both sides are the best of several runs,
+    # ours both before and after the baseline's two
     t_fd, (mu_fd, n_fd) = _best(lambda: fd_bisection_flutter(f, sw, x_of, model.p.copy(),
-                                                             model.o, i_mu), 1)
-    # the machine's speed drifts over seconds: time ours again right after the baseline
+                                                             model.o, i_mu), 2)
     t_ours = min(t_ours, _best(ours, 7)[0])
     results["hopf_point_seconds"] = t_ours
     results["hopf_point_cold_seconds"] = t_cold
