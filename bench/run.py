@@ -328,6 +328,10 @@ def bench_hopf(results):
     results["hopf_floor_eig_numpy_seconds"] = t_eig_np
     results["hopf_floor_aug_solve_seconds"] = t_solve
     results["hopf_continuation_cost_over_floor"] = t_cont / n_pts / floor
+    # the same with the cheaper standard eigensolve of B^-1 A (how the code now solves the
+    # full system's pencil when B is well conditioned) as the floor's eigenvalue part
+    results["hopf_continuation_cost_over_floor_standard_eig"] = (
+        t_cont / n_pts / (t_eig_np + t_solve))
 
     # whole 81-point curves (table) for both systems
     def curve81():
@@ -354,7 +358,9 @@ def bench_hopf(results):
     print(f"hopf continuation per point    {t_cont / n_pts * 1e6:.0f} us ({n_pts} points; with "
           f"live-switch stop {stop_cost[0] / n_live * 1e6:.0f} us), floor eig(A, B) "
           f"{t_eig * 1e6:.0f} us + solve {N}x{N} {t_solve * 1e6:.0f} us: ratio "
-          f"{t_cont / n_pts / floor:.1f}x (target <= 3x: {t_cont / n_pts / floor <= 3})")
+          f"{t_cont / n_pts / floor:.1f}x (target <= 3x: {t_cont / n_pts / floor <= 3}); "
+          f"with eig(B^-1 A) {t_eig_np * 1e6:.0f} us as the eigenvalue part: "
+          f"{results['hopf_continuation_cost_over_floor_standard_eig']:.1f}x")
     print(f"hopf curve 81 points, both     {t_curve:.2f} s (mu table only: lyapunov=False, "
           f"fast=True; with l1 and robust searches {t_curve_l1:.2f} s) ({hc.status}; "
           f"target < 1 s: {t_curve < 1})")
