@@ -300,12 +300,11 @@ def bench_hopf(results):
         return [continue_hopf(problem, seed, ("omega_bar", "ln_mu"), bounds, step=0.05,
                               max_step=0.2, max_steps=2000, direction=d) for d in (-1, 1)]
 
-    both_ways()
-    t_cont, curves = _best(both_ways, 5)
+    curves = both_ways()
     n_pts = sum(len(c.points) - 1 for c in curves)      # accepted points (seed excluded)
-    stop_cost = _best(lambda: _continue_one(setup_ln, fl, (0.4, 1.2), (1.0, 5000.0), 0.05,
-                                            2000), 5)
-    n_live = len(stop_cost[1][0]) - 1
+    live = lambda: _continue_one(setup_ln, fl, (0.4, 1.2), (1.0, 5000.0), 0.05,  # noqa: E731
+                                 2000)
+    n_live = len(live()[0]) - 1
     out = model._rhs_full(x=seed.x, xdot=np.zeros(16), p=setup_ln.p(seed.parameters),
                           o=model.o, s=fl.switches)
     A = np.asarray(out["jac_f_x"])
@@ -314,12 +313,19 @@ def bench_hopf(results):
     rng = np.random.default_rng(0)
     M_aug, r_aug = rng.standard_normal((N, N)) + N * np.eye(N), rng.standard_normal(N)
 
-    def per(fn, k=2000):
-        return _best(lambda: [fn() for _ in range(k)], 5)[0] / k
+    def per(fn, k=100):
+        return _best(lambda: [fn() for _ in range(k)], 1)[0] / k
 
-    t_eig = per(lambda: scipy.linalg.eig(A, B, right=False))
-    t_eig_np = per(lambda: np.linalg.eigvals(np.linalg.solve(B, A)))
-    t_solve = per(lambda: np.linalg.solve(M_aug, r_aug))
+    # the machine's speed drifts on a ~0.1 s scale: the curves and the floor's pieces are
+    # timed in turns, 30 rounds, and each cost is its best round
+    t_cont = t_stop = t_eig = t_eig_np = t_solve = math.inf
+    for _ in range(30):
+        t_cont = min(t_cont, _best(both_ways, 1)[0])
+        t_stop = min(t_stop, _best(live, 1)[0])
+        t_eig = min(t_eig, per(lambda: scipy.linalg.eig(A, B, right=False)))
+        t_eig_np = min(t_eig_np, per(lambda: np.linalg.eigvals(np.linalg.solve(B, A))))
+        t_solve = min(t_solve, per(lambda: np.linalg.solve(M_aug, r_aug)))
+    stop_cost = (t_stop,)
     floor = t_eig + t_solve
     results["hopf_continuation_seconds_per_point"] = t_cont / n_pts
     results["hopf_continuation_points"] = n_pts
