@@ -1408,7 +1408,8 @@ def _chord_correct(bs: _Bordered, y_pred, y_base, wt, h, tol, max_iter,
     y = y_lu = y_pred
     r = bs.jacobian(y)
     M[-1] = wt
-    g = float(wt @ (y - y_base)) - h
+    target = float(wt @ y_base) + h          # the arclength row is wt.y - target
+    g = float(wt @ y) - target
     res = math.sqrt(float(r @ r) + g * g)
     if not math.isfinite(res):
         return _Corrected(y, (float("inf"),), 0, "not-converged",
@@ -1431,14 +1432,15 @@ def _chord_correct(bs: _Bordered, y_pred, y_base, wt, h, tol, max_iter,
         rhs[:-1] = r
         rhs[-1] = g
         d, _info = _getrs(lu, piv, rhs)
-        if not math.isfinite(float(d @ d)):
+        dd = float(d @ d)
+        if not math.isfinite(dd):
             return _Corrected(y, tuple(hist), it, "singular", f"non-finite correction at "
                               f"iteration {it}", lu, piv, y_lu, refreshes)
         step = 1.0
         for _ in range(12):
-            y_try = y - step * d
+            y_try = y - d if step == 1.0 else y - step * d
             r = bs.residual(y_try)
-            g = float(wt @ (y_try - y_base)) - h
+            g = float(wt @ y_try) - target
             res_try = math.sqrt(float(r @ r) + g * g)
             if math.isfinite(res_try):
                 break
@@ -1454,8 +1456,7 @@ def _chord_correct(bs: _Bordered, y_pred, y_base, wt, h, tol, max_iter,
             return _Corrected(y, tuple(hist), it, "not-converged", f"corrector diverged "
                               f"(residual {res_try:.3g} at iteration {it})", lu, piv, y_lu,
                               refreshes)
-        if step * math.sqrt(float(d @ d)) <= 4 * EPS * (1 + math.sqrt(float(y @ y))) \
-                and res_try > tol:
+        if res_try > tol and step * math.sqrt(dd) <= 4 * EPS * (1 + math.sqrt(float(y @ y))):
             return _Corrected(y, tuple(hist), it, "not-converged", f"corrector stagnated at "
                               f"residual {res_try:.3g} > tol {tol:.3g} (round-off floor?)",
                               lu, piv, y_lu, refreshes)
@@ -1465,7 +1466,7 @@ def _chord_correct(bs: _Bordered, y_pred, y_base, wt, h, tol, max_iter,
                 or math.log(tol / res) / math.log(rate) > max_iter - it):
             r = bs.jacobian(y)
             M[-1] = wt
-            g = float(wt @ (y - y_base)) - h
+            g = float(wt @ y) - target
             lu, piv, rcond = _factor(M)
             if lu is None:
                 return _Corrected(y, tuple(hist), it, "singular", f"augmented Jacobian "
