@@ -36,6 +36,8 @@ class BufferedFunction:
             if fun.nnz_in(i) != k:
                 raise ValueError(f"input {fun.name_in(i)!r} of {fun.name()!r} is sparse")
         self.buf, self._eval = fun.buffer()
+        self._set_arg, self._set_res = self.buf.set_arg, self.buf.set_res
+        self._out_sizes = [r * c for r, c in self.out_shapes]
 
     def __call__(self, *args):
         if len(args) != len(self.in_sizes):
@@ -44,17 +46,18 @@ class BufferedFunction:
         keep = []
         for i, (a, k) in enumerate(zip(args, self.in_sizes)):
             arr = np.asarray(a, dtype=float)
-            if arr.ndim > 1:
-                arr = arr.ravel(order="F")
-            arr = np.ascontiguousarray(arr.reshape(-1))
+            if arr.ndim != 1:
+                arr = arr.ravel(order="F")          # a copy unless already column-major
+            elif not arr.flags.c_contiguous:
+                arr = np.ascontiguousarray(arr)
             if arr.size != k:
                 raise ValueError(f"input {self.fun.name_in(i)!r} of {self.fun.name()!r} needs "
                                  f"{k} values, got {arr.size}")
             keep.append(arr)
-            self.buf.set_arg(i, memoryview(arr))
-        outs = [np.empty(r * c) for r, c in self.out_shapes]
+            self._set_arg(i, memoryview(arr))
+        outs = [np.empty(k) for k in self._out_sizes]
         for i, o in enumerate(outs):
-            self.buf.set_res(i, memoryview(o))
+            self._set_res(i, memoryview(o))
         self._eval()
         return tuple(o.reshape(c, r).T if c > 1 else o.reshape(r, 1)
                      for o, (r, c) in zip(outs, self.out_shapes))
