@@ -1,7 +1,14 @@
-"""The computation error shared by the solvers and the command line (a leaf module: the
-solvers import it without importing :mod:`aeroflutter.system`)."""
+"""The computation error shared by the solvers and the command line, and the one way an error
+message names things (a leaf module: the solvers import it without importing
+:mod:`aeroflutter.system`)."""
 
 
 class ComputationError(RuntimeError):
     """A generic analysis could not be computed at the given values (not bad usage). A
     subclass may carry a ``status`` (e.g. the shooting's ``SwitchingError``: "grazing")."""
+
+
+def backticked(names) -> str:
+    """Names as an error message quotes them: ``["a", "b"]`` -> ``"`a`, `b`"`` (the house
+    style: a ``ValueError`` names parameters, inputs and options in backticks)."""
+    return ", ".join(f"`{n}`" for n in names)

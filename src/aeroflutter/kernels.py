@@ -39,6 +39,8 @@ from pathlib import Path
 
 import casadi as ca
 
+from .outfiles import file_sha256
+
 #: the kernel paths
 KERNELS = ("auto", "compiled", "vm")
 #: environment variable choosing the default path
@@ -167,13 +169,9 @@ def _source(fun: ca.Function) -> str:
     return gen.dump()
 
 
-def _digest(path: Path) -> str:
-    return hashlib.sha256(path.read_bytes()).hexdigest()
-
-
 def _valid(so: Path, meta: Path) -> bool:
     try:
-        return meta.read_text().strip() == _digest(so)
+        return meta.read_text().strip() == file_sha256(so)
     except OSError:
         return False
 
@@ -237,7 +235,7 @@ def _build(source: str, so: Path, meta: Path, cc: list, root: Path) -> None:
         if res.returncode != 0 or not lib.exists():
             last = (res.stderr.strip().splitlines() or ["no output"])[-1][:160]
             raise _BuildError(f"{Path(cc[0]).name} exit {res.returncode}: {last}")
-        digest = _digest(lib)
+        digest = file_sha256(lib)
         tmp_meta = Path(tmp) / meta.name
         tmp_meta.write_text(digest + "\n")
         os.replace(lib, so)                 # atomic within the cache directory

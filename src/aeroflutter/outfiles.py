@@ -23,11 +23,12 @@ import contextvars
 import hashlib
 import json
 import os
-import tempfile
+import secrets
 from pathlib import Path
 
 __all__ = ["RECORD", "OverwriteError", "overwrite_policy", "write_with", "write_text",
-           "replace_bytes", "written_files", "check_destination", "check_folder"]
+           "replace_bytes", "written_files", "check_destination", "check_folder",
+           "file_sha256"]
 
 #: the record of the files written in a directory
 RECORD = ".aeroflutter-written.json"
@@ -49,9 +50,10 @@ def overwrite_policy(force: bool):
         _FORCE.reset(token)
 
 
-def _sha256(path: Path) -> str:
+def file_sha256(path) -> str:
+    """SHA-256 (hex) of the file at ``path``, read in 1 MiB blocks."""
     digest = hashlib.sha256()
-    with path.open("rb") as fh:
+    with open(path, "rb") as fh:
         for block in iter(lambda: fh.read(1 << 20), b""):
             digest.update(block)
     return digest.hexdigest()
@@ -73,7 +75,7 @@ def _check_overwrite(path: Path) -> None:
         return
     if path.is_dir():
         raise OverwriteError(f"`{path}` is a directory, not a file to write")
-    if written_files(path.parent).get(path.name) == _sha256(path):
+    if written_files(path.parent).get(path.name) == file_sha256(path):
         return
     raise OverwriteError(f"`{path}` exists and was not written by aeroflutter (or was "
                          "changed since): pass --force to replace it, or choose another name")
@@ -99,17 +101,28 @@ def check_folder(directory) -> None:
                              "folder")
 
 
+def _new_temporary(path: Path) -> Path:
+    """A new empty file ``.<name>.<random><suffix>`` next to ``path``, created with mode
+    0o666 less the process umask, applied by the system as for any new file (``mkstemp``
+    would give 0o600, and reading the umask means setting it: not thread-safe)."""
+    for _ in range(100):
+        tmp = path.parent / f".{path.name}.{secrets.token_hex(6)}{path.suffix}"
+        try:
+            os.close(os.open(tmp, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o666))
+        except FileExistsError:
+            continue
+        return tmp
+    raise FileExistsError(f"no free temporary name next to `{path}`")
+
+
 def _replace_atomically(path: Path, fill) -> None:
     """``fill(temporary path)`` then ``os.replace`` onto ``path``; the temporary file keeps
     ``path``'s suffix (matplotlib picks the format from it)."""
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=path.suffix)
-    os.close(fd)
-    tmp = Path(tmp)
+    tmp = _new_temporary(path)
     try:
         fill(tmp)
         with tmp.open("rb+") as fh:
             os.fsync(fh.fileno())
-        os.chmod(tmp, 0o666 & ~_umask())
         os.replace(tmp, path)
     except BaseException:       # an error or Ctrl-C: nothing half-written is left
         with contextlib.suppress(OSError):
@@ -124,15 +137,9 @@ def replace_bytes(path, data: bytes) -> None:
     _replace_atomically(Path(path), lambda tmp: tmp.write_bytes(data))
 
 
-def _umask() -> int:
-    mask = os.umask(0)
-    os.umask(mask)
-    return mask
-
-
 def _record(path: Path) -> None:
     files = written_files(path.parent)
-    files[path.name] = _sha256(path)
+    files[path.name] = file_sha256(path)
     text = json.dumps({"files": dict(sorted(files.items()))}, indent=2) + "\n"
     _replace_atomically(path.parent / RECORD, lambda tmp: tmp.write_text(text))
 

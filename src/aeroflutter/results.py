@@ -2,13 +2,12 @@
 sweeps, stability boundaries and time responses."""
 from __future__ import annotations
 
-import math
-
 from dataclasses import dataclass, field
 
 import numpy as np
 
 from .frames import branch_columns, dataframe
+from .jsonout import json_number
 from .resultview import result_type
 
 #: event kinds of the undamped second-order model, in the language of the issue
@@ -160,14 +159,6 @@ class Trajectory:
 
 #: event kinds of the generic stability scan, the same vocabulary for every model
 SCAN_EVENT_KINDS = ("hopf", "real", "boundary")
-
-
-def json_number(value):
-    """JSON-safe float: None for NaN or infinity."""
-    if value is None:
-        return None
-    value = float(value)
-    return value if math.isfinite(value) else None
 
 
 @result_type

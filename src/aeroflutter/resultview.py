@@ -11,9 +11,10 @@ arrays and long sequences summarised by shape and length, never printed whole), 
 from __future__ import annotations
 
 import dataclasses
-import math
 
 import numpy as np
+
+from .jsonout import flatten, to_json_value
 
 __all__ = ["result_type", "short_repr", "plain"]
 
@@ -58,43 +59,14 @@ def short_repr(obj) -> str:
 
 
 def plain(v):
-    """``v`` as plain JSON-safe data: results through their own ``to_dict``, arrays as
-    lists, complex numbers as ``{"re", "im"}``, non-finite floats as None."""
-    if dataclasses.is_dataclass(v) and not isinstance(v, type):
-        if hasattr(v, "to_dict"):
-            return v.to_dict()
-        return {f.name: plain(getattr(v, f.name)) for f in dataclasses.fields(v)}
-    if isinstance(v, np.ndarray):
-        return [plain(e) for e in v.tolist()]
-    if isinstance(v, (bool, np.bool_)):
-        return bool(v)
-    if isinstance(v, (int, np.integer)):
-        return int(v)
-    if isinstance(v, (float, np.floating)):
-        return float(v) if math.isfinite(v) else None
-    if isinstance(v, (complex, np.complexfloating)):
-        return {"re": plain(v.real), "im": plain(v.imag)}
-    if isinstance(v, dict):
-        return {str(k): plain(e) for k, e in v.items()}
-    if isinstance(v, (list, tuple)):
-        return [plain(e) for e in v]
-    if v is None or isinstance(v, str):
-        return v
-    return repr(v)      # no data type of a result: named, not dropped
+    """``v`` as plain JSON-safe data (:func:`aeroflutter.jsonout.to_json_value`): results
+    through their own ``to_dict``, arrays as lists, complex numbers as ``{"re", "im"}``,
+    non-finite floats as None, any other object as its ``repr`` (named, not dropped)."""
+    return to_json_value(v, complex_as="dict", other=repr)
 
 
 def _scalar(v) -> bool:
     return v is None or isinstance(v, (bool, int, float, str))
-
-
-def _flat(d: dict, prefix="") -> dict:
-    out = {}
-    for k, v in d.items():
-        if isinstance(v, dict):
-            out.update(_flat(v, f"{prefix}{k}."))
-        else:
-            out[f"{prefix}{k}"] = v
-    return out
 
 
 def _frame(self, rows: str | None):
@@ -102,12 +74,12 @@ def _frame(self, rows: str | None):
     whole = {f.name: plain(getattr(self, f.name)) for f in dataclasses.fields(self)}
     attrs = {k: v for k, v in whole.items() if _scalar(v)}
     if rows is None:
-        records = [{k: v for k, v in _flat(whole).items() if _scalar(v)}]
+        records = [{k: v for k, v in flatten(whole).items() if _scalar(v)}]
     else:
         records = []
         for e in getattr(self, rows):
             d = plain(e)
-            records.append(_flat(d) if isinstance(d, dict) else {"value": d})
+            records.append(flatten(d) if isinstance(d, dict) else {"value": d})
     names = []
     for r in records:
         names += [k for k in r if k not in names]

@@ -23,7 +23,7 @@ from .solvers.timeint import MAX_EVALS, bounded_solve_ivp, checked_start
 from .results import (Equilibrium, ParameterSweep, ScanEvent, StabilityScan,
                                SystemTrajectory)
 from .casadi_buffers import BufferedFunction
-from .errors import ComputationError  # noqa: F401  (re-exported)
+from .errors import ComputationError, backticked  # noqa: F401  (ComputationError re-exported)
 from .kernels import check_kernel
 from .loader import GeneratedModel, load_model
 from .solvers.eigen import sort_branches
@@ -46,10 +46,6 @@ def presets(gen: GeneratedModel) -> dict:
         module = importlib.import_module(f"{__package__}.models.{gen.name}")
         out.update(getattr(module, "SYSTEM_PRESETS", {}))
     return out
-
-
-def _ticks(names) -> str:
-    return ", ".join(f"`{n}`" for n in names)
 
 
 def _finite(name, value) -> float:
@@ -99,7 +95,7 @@ class System:
         if preset is not None:
             named = presets(gen)
             if preset not in named:
-                known = _ticks(sorted(named)) or "(none)"
+                known = backticked(sorted(named)) or "(none)"
                 raise ValueError(f"unknown preset `{preset}` of model `{gen.name}`; presets: "
                                  f"{known}")
             start.update(named[preset]())
@@ -116,7 +112,7 @@ class System:
         if system is not None:
             if system not in gen.systems:
                 raise ValueError(f"model `{gen.name}` has no system `{system}`; choose one of "
-                                 f"{_ticks(gen.systems)}")
+                                 f"{backticked(gen.systems)}")
             clash = {k: v for k, v in gen.systems[system].get("selects", {}).items()
                      if k in given and str(given[k]) != v}
             if clash:
@@ -135,19 +131,19 @@ class System:
         wanted = ", ".join(f"{k}={self.options[k]}" for k in sorted(
             {k for sel in selecting.values() for k in sel}))
         raise ValueError(f"model `{gen.name}` has no system for {wanted}; its systems: "
-                         f"{_ticks(gen.systems)}")
+                         f"{backticked(gen.systems)}")
 
     def _checked_values(self, values: dict) -> dict:
         unknown = [k for k in values if k not in self.names]
         if unknown:
-            raise ValueError(f"unknown parameter(s) {_ticks(unknown)} of model "
-                             f"`{self.model.name}`; parameters: {_ticks(self.names)}")
+            raise ValueError(f"unknown parameter(s) {backticked(unknown)} of model "
+                             f"`{self.model.name}`; parameters: {backticked(self.names)}")
         out = {k: _finite(k, v) for k, v in values.items()}
         missing = [n for n in self.model.parameter_names if n not in out]
         if missing:
             named = sorted(presets(self.model))
-            hint = f" or a preset ({_ticks(named)})" if named else ""
-            raise ValueError(f"model `{self.model.name}` needs a value for {_ticks(missing)}:"
+            hint = f" or a preset ({backticked(named)})" if named else ""
+            raise ValueError(f"model `{self.model.name}` needs a value for {backticked(missing)}:"
                              f" give them with --set NAME=VALUE{hint}")
         for n in self.scalar_names:
             out.setdefault(n, 0.0)
@@ -157,13 +153,13 @@ class System:
         rows = {row[0]: row for row in self.model.options}
         unknown = [k for k in options if k not in rows]
         if unknown:
-            raise ValueError(f"unknown option(s) {_ticks(unknown)} of model "
-                             f"`{self.model.name}`; options: {_ticks(rows) or '(none)'}")
+            raise ValueError(f"unknown option(s) {backticked(unknown)} of model "
+                             f"`{self.model.name}`; options: {backticked(rows) or '(none)'}")
         out = {}
         for name, (_n, choices, default, _doc) in rows.items():
             value = str(options.get(name, default))
             if value not in choices:
-                raise ValueError(f"option `{name}` must be one of {_ticks(choices)}, got "
+                raise ValueError(f"option `{name}` must be one of {backticked(choices)}, got "
                                  f"`{value}`")
             out[name] = value
         return out
@@ -172,8 +168,8 @@ class System:
         names = [row[0] for row in self.model.switches]
         unknown = [k for k in switches if k not in names]
         if unknown:
-            raise ValueError(f"unknown switch(es) {_ticks(unknown)} of model "
-                             f"`{self.model.name}`; switches: {_ticks(names) or '(none)'}")
+            raise ValueError(f"unknown switch(es) {backticked(unknown)} of model "
+                             f"`{self.model.name}`; switches: {backticked(names) or '(none)'}")
         return {k: bool(v) for k, v in switches.items()}
 
     def with_values(self, **changes) -> "System":
@@ -208,8 +204,8 @@ class System:
             return np.array([self.values[n] for n in self.names])
         bad = [k for k in overrides if k not in self.names]
         if bad:
-            raise ValueError(f"unknown parameter(s) {_ticks(bad)}; parameters: "
-                             f"{_ticks(self.names)}")
+            raise ValueError(f"unknown parameter(s) {backticked(bad)}; parameters: "
+                             f"{backticked(self.names)}")
         vals = {**self.values, **{k: _finite(k, v) for k, v in overrides.items()}}
         return np.array([vals[n] for n in self.names])
 
@@ -223,7 +219,7 @@ class System:
     def index(self, name: str) -> int:
         if name not in self.names:
             raise ValueError(f"unknown parameter `{name}` of model `{self.model.name}`; "
-                             f"parameters: {_ticks(self.names)}")
+                             f"parameters: {backticked(self.names)}")
         return self.names.index(name)
 
     def _state(self, x, label="x") -> np.ndarray:

@@ -17,13 +17,13 @@ from __future__ import annotations
 import contextlib
 import csv
 import io
-import math
 
 from .. import __version__, jsonout
+from ..csvcells import encode_cell, missing
+from ..jsonout import flatten
 from ..outfiles import write_text
 
-__all__ = ["invocation", "header", "preset_label", "print_json", "write_csv", "read_csv",
-           "flatten"]
+__all__ = ["invocation", "header", "preset_label", "print_json", "write_csv", "read_csv"]
 
 #: namespace attributes that are plumbing, not inputs of the computation
 _NOT_INPUTS = {"func", "group", "command", "json", "csv", "plot", "portrait", "force",
@@ -89,50 +89,22 @@ def print_json(head: dict, result: dict) -> None:
 
 
 # -- CSV ---------------------------------------------------------------------------------------
-def _missing(v) -> bool:
-    return v is None or (isinstance(v, float) and not math.isfinite(v))
-
-
-def _cell(v) -> str:
-    if _missing(v):
-        return ""
-    if isinstance(v, bool):
-        return str(v).lower()
-    if isinstance(v, float):
-        return repr(float(v))
-    if isinstance(v, (list, tuple, dict)):
-        return jsonout.dumps(v, indent=None)
-    return str(v)
-
-
-def flatten(obj: dict, prefix: str = "") -> dict:
-    """Nested dicts -> one level, keys joined by ``.`` (``full.mu``); NumPy scalars become
-    floats; lists stay (a cell holds them as JSON)."""
-    out = {}
-    for k, v in obj.items():
-        key = f"{prefix}{k}"
-        if isinstance(v, dict):
-            out.update(flatten(v, key + "."))
-        else:
-            out[key] = jsonout.to_json_value(v) if not isinstance(v, float) else v
-    return out
-
-
 def _header_lines(head: dict) -> list:
     lines = []
     for key, value in flatten(head).items():
-        text = _cell(value)
-        if isinstance(value, float) and _missing(value):
+        text = encode_cell(value)
+        if isinstance(value, float) and missing(value):
             text = "(not finite)"
         lines.append(f"# {key}: {text}".rstrip() + "\n")
     return lines
 
 
 def write_csv(path, head: dict, rows, columns=None):
-    """Write ``rows`` (dicts, nested ones flattened with :func:`flatten`) to ``path`` as CSV,
-    after the commented header block of ``head``; ``columns`` fixes the order (default: the
-    keys in order of appearance). Adds ``status`` (``ok`` when a row has none) and, when any
-    field is empty, ``missing`` (the names of the row's empty fields). Atomic
+    """Write ``rows`` (dicts, nested ones flattened with :func:`aeroflutter.jsonout.flatten`)
+    to ``path`` as CSV, after the commented header block of ``head``; ``columns`` fixes the
+    order (default: the keys in order of appearance). Adds ``status`` (``ok`` when a row has
+    none) and, when any field is empty, ``missing`` (the names of the row's empty fields).
+    Cells through :func:`aeroflutter.csvcells.encode_cell`. Atomic
     (:mod:`aeroflutter.outfiles`); returns the path."""
     flat = [flatten(r) for r in rows]
     if columns is None:
@@ -142,7 +114,7 @@ def write_csv(path, head: dict, rows, columns=None):
     columns = [c for c in columns if c not in ("status", "missing")]
     table, any_missing = [], False
     for r in flat:
-        empty = [c for c in columns if _missing(r.get(c))]
+        empty = [c for c in columns if missing(r.get(c))]
         any_missing |= bool(empty)
         table.append((r, empty))
     names = list(columns) + ["status"] + (["missing"] if any_missing else [])
@@ -152,7 +124,8 @@ def write_csv(path, head: dict, rows, columns=None):
     w.writerow(names)
     for r, empty in table:
         status = r.get("status")
-        row = [_cell(r.get(c)) for c in columns] + ["ok" if _missing(status) else _cell(status)]
+        row = [encode_cell(r.get(c)) for c in columns] + \
+            ["ok" if missing(status) else encode_cell(status)]
         if any_missing:
             row.append(" ".join(empty))
         w.writerow(row)

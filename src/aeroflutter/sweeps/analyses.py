@@ -26,11 +26,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..errors import backticked
 from .protocol import Analysis
-
-
-def _ticks(names) -> str:
-    return ", ".join(f"`{n}`" for n in names)
 
 
 def _pairs(d) -> tuple:
@@ -196,7 +193,7 @@ def analysis(model: str, name: str, *, values=None, options=None, settings=None,
     from ..loader import available_models
     known = available_models(path)
     if model not in known:
-        raise ValueError(f"unknown model `{model}`; models: {_ticks(known)}")
+        raise ValueError(f"unknown model `{model}`; models: {backticked(known)}")
     settings = dict(settings or {})
     own = model_analyses(model) if path is None else {}
     if name in own:
@@ -207,7 +204,7 @@ def analysis(model: str, name: str, *, values=None, options=None, settings=None,
                          settings=settings)
     if name not in GENERIC:
         raise ValueError(f"unknown analysis `{name}` of model `{model}`; analyses: "
-                         f"{_ticks(names(model, path))}")
+                         f"{backticked(names(model, path))}")
     from ..system import System
     s = System(model, system, preset=preset, values=dict(values or {}),
                options=dict(options or {}), switches=dict(switches or {}), path=path)
@@ -217,8 +214,8 @@ def analysis(model: str, name: str, *, values=None, options=None, settings=None,
     allowed = {"hopf": ("along",)}.get(name, ())
     bad = [k for k in settings if k not in allowed]
     if bad:
-        raise ValueError(f"unknown setting(s) {_ticks(bad)} of the `{name}` analysis"
-                         + (f"; settings: {_ticks(allowed)}" if allowed else
+        raise ValueError(f"unknown setting(s) {backticked(bad)} of the `{name}` analysis"
+                         + (f"; settings: {backticked(allowed)}" if allowed else
                             " (it takes none)"))
     if name == "hopf":
         if "along" not in settings:

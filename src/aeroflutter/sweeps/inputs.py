@@ -14,12 +14,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..errors import backticked
+
 #: largest number of rows of one sweep (a guard against a mistyped N)
 MAX_ROWS = 10_000_000
-
-
-def _ticks(names) -> str:
-    return ", ".join(f"`{n}`" for n in names)
 
 
 def _finite(text, what) -> float:
@@ -287,7 +285,7 @@ class Samples(Points):
         names = [d.name for d in dists]
         dup = sorted({x for x in names if names.count(x) > 1})
         if dup:
-            raise ValueError(f"distribution(s) of {_ticks(dup)} given twice")
+            raise ValueError(f"distribution(s) of {backticked(dup)} given twice")
         rng = np.random.default_rng(seed)
         table = {d.name: d.draw(rng, int(n)) for d in dists}
         return cls(table, {"kind": "samples", "seed": seed,

@@ -14,18 +14,16 @@ written to a file).
 from __future__ import annotations
 
 import hashlib
-import math
 from dataclasses import dataclass
+
+from ..errors import backticked
+from ..jsonout import json_number
 
 OUTPUT_TYPES = ("float", "int", "str", "bool", "json", "object")
 #: status of a row whose evaluation raised (the message names the exception)
 ERROR = "error"
 
 _CACHE: dict = {}
-
-
-def _ticks(names) -> str:
-    return ", ".join(f"`{n}`" for n in names)
 
 
 @dataclass(frozen=True)
@@ -57,8 +55,8 @@ class Analysis:
         """ValueError naming every varied name the analysis does not have."""
         unknown = [n for n in names if n not in self.inputs]
         if unknown:
-            raise ValueError(f"{_ticks(unknown)} is not an input of the `{self.name}` "
-                             f"analysis; its inputs are {_ticks(self.inputs)}")
+            raise ValueError(f"{backticked(unknown)} is not an input of the `{self.name}` "
+                             f"analysis; its inputs are {backticked(self.inputs)}")
 
     def describe(self) -> dict:
         return {"analysis": self.name, "class": f"{type(self).__module__}."
@@ -72,14 +70,6 @@ def evaluator(analysis: Analysis):
     if ev is None:
         ev = _CACHE[k] = analysis.build()
     return ev
-
-
-def finite_or_none(value):
-    """A float, with NaN and infinities as None (the row's status says why)."""
-    if value is None:
-        return None
-    v = float(value)
-    return v if math.isfinite(v) else None
 
 
 def evaluate_row(analysis: Analysis, ev, inputs: dict) -> dict:
@@ -98,7 +88,7 @@ def evaluate_row(analysis: Analysis, ev, inputs: dict) -> dict:
         v = out.get(name)
         if v is not None:
             if kind == "float":
-                v = finite_or_none(v)
+                v = json_number(v)       # NaN as None (the status says why)
             elif kind == "int":
                 v = int(v)
             elif kind == "bool":

@@ -3,7 +3,8 @@
 * CSV (any suffix but ``.parquet``/``.pq``): the header, then each finished chunk appended
   with one ``write`` and flushed to disk (``fsync``), so a kill can only cut the last line;
   on resume a last line without its newline is cut off (never counted) and every complete
-  row is kept. Floats are written with ``repr`` (they read back exactly).
+  row is kept. Cells as in every table (:func:`aeroflutter.csvcells.encode_cell`: floats
+  with ``repr``, so they read back exactly; JSON values with sorted keys).
 * Parquet (pyarrow): each chunk is written to its own part file in ``<out>.parts/``
   (written under a temporary name, then renamed: a part is whole or absent).
 
@@ -22,25 +23,12 @@ import os
 import shutil
 from pathlib import Path
 
+from ..csvcells import encode_cell, missing
+from ..errors import backticked
+from ..jsonout import dumps
 from ..outfiles import replace_bytes
 
 PARQUET_SUFFIXES = (".parquet", ".pq")
-
-
-def _ticks(names) -> str:
-    return ", ".join(f"`{n}`" for n in names)
-
-
-def _encode(value, kind) -> str:
-    if value is None:
-        return ""
-    if kind == "float":
-        return repr(float(value))
-    if kind == "bool":
-        return "true" if value else "false"
-    if kind == "json":
-        return json.dumps(value, sort_keys=True, allow_nan=False)
-    return str(value)
 
 
 def _decode(text: str, kind, name):
@@ -87,7 +75,7 @@ class Store:
         self.columns = tuple(columns)
         bad = [n for n, k in self.columns if k == "object"]
         if bad:
-            raise ValueError(f"output(s) {_ticks(bad)} are Python objects: this analysis "
+            raise ValueError(f"output(s) {backticked(bad)} are Python objects: this analysis "
                              f"keeps its rows in memory (out=None)")
         self.names = tuple(n for n, _ in self.columns)
         self.kinds = dict(self.columns)
@@ -130,9 +118,11 @@ class Store:
             shutil.rmtree(self.parts)
 
     def write_meta(self, **extra) -> None:
+        """Record ``meta`` and ``extra`` in ``<out>.sweep.json`` (strict JSON: a NaN is null,
+        its path listed under ``non_finite``; :func:`aeroflutter.jsonout.dumps`)."""
         self.meta.update(extra)
-        replace_bytes(self.meta_path, (json.dumps(self.meta, indent=2, sort_keys=True,
-                                                  allow_nan=False) + "\n").encode())
+        replace_bytes(self.meta_path, (dumps(self.meta, indent=2, sort_keys=True) + "\n")
+                      .encode())
 
     # -- reading what is there -------------------------------------------------------------------
     def existing(self) -> dict:
@@ -188,7 +178,7 @@ class Store:
         if header:
             w.writerow(self.names)
         for r in rows:
-            w.writerow([_encode(r[n], self.kinds[n]) for n in self.names])
+            w.writerow([encode_cell(r[n], self.kinds[n], sort_keys=True) for n in self.names])
         return buf.getvalue()
 
     def _table(self, rows):
@@ -201,7 +191,7 @@ class Store:
             kind = "status" if name in ("status", "message") else self.kinds[name]
             vals = [r[name] for r in rows]
             if kind == "json":
-                vals = [None if v is None else json.dumps(v, sort_keys=True, allow_nan=False)
+                vals = [None if missing(v) else encode_cell(v, "json", sort_keys=True)
                         for v in vals]
             arrays[name] = pa.array(vals, type=types[kind])
         return pa.table(arrays)

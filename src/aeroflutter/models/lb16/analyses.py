@@ -20,6 +20,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, replace
 
+from ...errors import backticked
 from ...sweeps.protocol import Analysis
 from .hopf import find_hopf_points
 from .model import LB16
@@ -30,10 +31,6 @@ from .table import ROW_FIELDS, table_row
 TABLE_INPUTS = tuple(f for f in ROW_FIELDS if f != "D_f")
 #: flow and structure inputs
 FLOW_INPUTS = ("theta0_deg", "mach", "omega_bar", "mu", "u_xi", *SPEC_DEFAULTS)
-
-
-def _ticks(names) -> str:
-    return ", ".join(f"`{n}`" for n in names)
 
 
 def build_model(row: dict, options: LBOptions) -> LB16:
@@ -60,7 +57,7 @@ class _LBAnalysis(Analysis):
         super().check_inputs(names)
         missing = [n for n in self.required if n not in names and n not in dict(self.values)]
         if missing:
-            raise ValueError(f"the `{self.name}` analysis of lb16 needs {_ticks(missing)}: "
+            raise ValueError(f"the `{self.name}` analysis of lb16 needs {backticked(missing)}: "
                              f"vary it or fix it (--set NAME=VALUE)")
 
     def row(self, row: dict) -> dict:
@@ -181,13 +178,13 @@ def _factory(name):
         allowed = _SETTINGS.get(name, {})
         bad = [k for k in settings if k not in allowed]
         if bad:
-            raise ValueError(f"unknown setting(s) {_ticks(bad)} of the `{name}` analysis of "
-                             f"lb16" + (f"; settings: {_ticks(allowed)}" if allowed else
+            raise ValueError(f"unknown setting(s) {backticked(bad)} of the `{name}` analysis of "
+                             f"lb16" + (f"; settings: {backticked(allowed)}" if allowed else
                                         " (it takes none)"))
         unknown = [k for k in values if k not in cls.inputs]
         if unknown:
-            raise ValueError(f"{_ticks(unknown)} is not an input of the `{name}` analysis of "
-                             f"lb16; its inputs are {_ticks(cls.inputs)}")
+            raise ValueError(f"{backticked(unknown)} is not an input of the `{name}` analysis of "
+                             f"lb16; its inputs are {backticked(cls.inputs)}")
         opts = LBOptions.from_strings(dict(options)) if options else LBOptions()
         given = tuple(sorted((f, getattr(opts, f)) for f in opts.__dataclass_fields__))
         vals = tuple(sorted((k, float(v)) for k, v in values.items()))

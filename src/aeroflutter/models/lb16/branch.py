@@ -48,6 +48,7 @@ import numpy as np
 import scipy.linalg
 
 from ...casadi_buffers import BufferedFunction
+from ...errors import backticked
 from ...kernels import check_kernel, kernel_function
 from ...solvers.bifurcation import HopfProblem
 from .fixed_points import (default_bracket_deg, margins, nearest, newton_converged, newton_expr,
@@ -91,10 +92,6 @@ _NOT_CONTINUATION = {
          "differentiable at the columns), alpha_1, C_N1 and the default U_xi = 3.8 M/0.3; it "
          "is numeric here: build a model at another M instead",
 }
-
-
-def _ticks(names) -> str:
-    return ", ".join(f"`{n}`" for n in names)
 
 
 def _check_system(system) -> str:
@@ -385,7 +382,7 @@ class LB16Hopf:
         elif name in PARAMETER:
             hint = " (a Table 1 entry or a reading: numeric at the model's M and options)"
         raise ValueError(f"unknown {what} `{name}` of the model B Hopf problem{hint}; the "
-                         f"named parameters are {_ticks(self.names)}")
+                         f"named parameters are {backticked(self.names)}")
 
     def merged(self, **changes) -> dict:
         """The model's values with some named parameters changed (names checked)."""

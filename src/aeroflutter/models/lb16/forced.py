@@ -65,6 +65,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from ...errors import backticked
 from ...results import json_number
 from .parameters import LBOptions, LBParameters, resolve
 from .prescribed import (DEFAULT_MAX_STEP, SinusoidalPlunge, check_int, check_real,
@@ -273,7 +274,7 @@ def forced_oscillation(theta_deg: float, k: float, mach: float = 0.3,
     inert = [name for name in INERT_OPTIONS
              if getattr(options, name) != getattr(LBOptions(), name)]
     if inert:
-        raise ValueError("option(s) " + ", ".join(f"`{n}`" for n in inert) + " have no effect "
+        raise ValueError("option(s) " + backticked(inert) + " have no effect "
                          "on the forced oscillation of Section 4 (T_f = T_f0, T_v = T_v0, "
                          "alpha_1 = alpha_10 and x11 = 0 (vortex=appendix) are fixed there; "
                          "theta' = theta'' = 0 and no structure); the readings that act are: "

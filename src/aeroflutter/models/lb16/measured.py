@@ -36,6 +36,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ...errors import backticked
 from .prescribed import eq21, read_lines
 
 #: Coefficients a frame may hold (file column names) and the model's names.
@@ -187,7 +188,7 @@ def _read_columns(path: Path, conditions: dict, sources: dict) -> dict:
                                                                         "alpha_deg")]
             if unknown:
                 raise ValueError(f"{path}:{lineno}: unknown column(s) "
-                                 + ", ".join(f"`{c}`" for c in unknown) + "; columns are "
+                                 + backticked(unknown) + "; columns are "
                                  "phase_deg, alpha_deg, " + ", ".join(COLUMNS))
             if "phase_deg" not in header and "alpha_deg" not in header:
                 raise ValueError(f"{path}:{lineno}: missing column `phase_deg` or `alpha_deg`")

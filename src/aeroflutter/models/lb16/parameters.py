@@ -21,6 +21,7 @@ from dataclasses import asdict, dataclass, fields, replace
 
 import numpy as np
 
+from ...errors import backticked
 from .layout import OPTION_NAMES, OPTION_VALUES, PARAMETER_NAMES
 from .table import MACH_RANGE, P_FIELDS, LBTableRow, table_row
 
@@ -381,7 +382,7 @@ class LBOptions:
             idle = [n for n in ("Tf_factor", "Tv_factor", "f12_switched")
                     if getattr(self, n) != _FIELD_DEFAULTS[n]]
             if idle:
-                raise ValueError("option(s) " + ", ".join(f"`{n}`" for n in idle) + " cannot "
+                raise ValueError("option(s) " + backticked(idle) + " cannot "
                                  "act under tf_rule=lb89 (the time constants of Leishman & "
                                  "Beddoes 1989 replace the item-12 factors)")
 
@@ -526,7 +527,7 @@ def _named_init(cls):
         unknown = sorted(set(kwargs) - set(names))
         if unknown:
             raise UnknownFieldError(
-                f"unknown {cls.__name__} field " + ", ".join(f"`{u}`" for u in unknown)
+                f"unknown {cls.__name__} field " + backticked(unknown)
                 + f"; valid: {', '.join(names)}")
         init(self, *args, **kwargs)
 

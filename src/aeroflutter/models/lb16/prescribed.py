@@ -77,6 +77,7 @@ from pathlib import Path
 import casadi as ca
 import numpy as np
 
+from ...errors import backticked
 from ...loader import load_model
 from ...resultview import result_type
 from ...results import json_number
@@ -357,7 +358,7 @@ class SeriesMotion:
                     missing.insert(0, "S` or `t")
                 if missing:
                     raise ValueError(f"{path}:{lineno}: missing column(s) "
-                                     + ", ".join(f"`{c}`" for c in missing)
+                                     + backticked(missing)
                                      + f" in the header (found {', '.join(header)})")
                 continue
             if len(cells) != len(header):
@@ -749,7 +750,7 @@ def resolved_vectors(motion, mach, options, axis, time_constants):
         names += ["Tf_factor", "f12_switched", "Tv_factor"]
     inert = [n for n in dict.fromkeys(names) if getattr(options, n) != getattr(default, n)]
     if inert:
-        raise ValueError("option(s) " + ", ".join(f"`{n}`" for n in inert) + " have no effect "
+        raise ValueError("option(s) " + backticked(inert) + " have no effect "
                          f"on a prescribed motion with time_constants={time_constants} and "
                          f"vortex={options.vortex} (the structure is prescribed, tau_v is the "
                          "vortex timer" + ("; x11 has no source in Appendix A and stays zero"

@@ -30,6 +30,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ...errors import backticked
 from ...sweeps import Samples, sweep
 from ...sweeps.inputs import Distribution
 from .analyses import TABLE_INPUTS, HopfAnalysis
@@ -40,10 +41,6 @@ from .table import table_row
 QUANTITIES = ("mu_f", "mu_s", "delta_mu")
 #: quantiles reported (name, level)
 QUANTILES = (("q05", 0.05), ("q25", 0.25), ("median", 0.5), ("q75", 0.75), ("q95", 0.95))
-
-
-def _ticks(names) -> str:
-    return ", ".join(f"`{n}`" for n in names)
 
 
 def spread_distributions(mach: float, spread: float, names=TABLE_INPUTS) -> tuple:
@@ -59,7 +56,7 @@ def spread_distributions(mach: float, spread: float, names=TABLE_INPUTS) -> tupl
 def _entry(name, spec: dict, row, where) -> Distribution:
     if name not in TABLE_INPUTS:
         raise ValueError(f"{where}: `{name}` is not a Table 1 constant of the lb16 equations; "
-                         f"constants: {_ticks(TABLE_INPUTS)}")
+                         f"constants: {backticked(TABLE_INPUTS)}")
     kind = str(spec.get("distribution", "normal"))
     if kind == "normal":
         mean = float(spec.get("mean", getattr(row, name)))
@@ -135,7 +132,7 @@ def read_distributions(path, mach: float) -> tuple:
     names = [d.name for d in out]
     dup = sorted({n for n in names if names.count(n) > 1})
     if dup:
-        raise ValueError(f"{where}: {_ticks(dup)} given twice")
+        raise ValueError(f"{where}: {backticked(dup)} given twice")
     return tuple(out)
 
 

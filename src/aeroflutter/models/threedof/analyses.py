@@ -5,6 +5,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, fields
 
+from ...errors import backticked
 from ...sweeps.protocol import Analysis
 from .model import ThreeDof, ThreeDofOptions, ThreeDofParameters
 
@@ -66,9 +67,9 @@ def boundaries(values, options, settings) -> Boundaries:
     """The ``boundaries`` analysis (settings :data:`SETTINGS`); names checked here."""
     bad = [k for k in settings if k not in SETTINGS]
     if bad:
-        raise ValueError(f"unknown setting(s) {', '.join(f'`{k}`' for k in bad)} of the "
+        raise ValueError(f"unknown setting(s) {backticked(bad)} of the "
                          f"`boundaries` analysis; settings: "
-                         f"{', '.join(f'`{k}`' for k in SETTINGS)}")
+                         f"{backticked(SETTINGS)}")
     s = {**SETTINGS, **settings}
     v_min, v_max = float(s["v_min"]), float(s["v_max"])
     if not (math.isfinite(v_min) and math.isfinite(v_max) and 0 <= v_min < v_max):

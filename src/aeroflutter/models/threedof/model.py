@@ -26,6 +26,7 @@ from functools import cached_property
 import casadi as ca
 import numpy as np
 
+from ...errors import backticked
 from ...kernels import check_kernel, kernel_function
 from ...loader import load_model
 from ...results import BoundarySearch, EigenSweep, Trajectory
@@ -573,7 +574,7 @@ class ThreeDof:
             raise ValueError(f"`speed` must be finite and >= 0 m/s, got {speed}")
         if self.params.polynomial:
             raise ValueError("`ThreeDof.simulate` integrates the linear section; with polynomial "
-                             "stiffness (" + ", ".join(f"`{n}`" for n in POLYNOMIAL) + " not all "
+                             "stiffness (" + backticked(POLYNOMIAL) + " not all "
                              "0) use `aeroflutter simulate threedof` or System(\"threedof\", "
                              "values=...).simulate")
         n = len(self.keep)

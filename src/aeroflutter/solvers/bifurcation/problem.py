@@ -26,12 +26,9 @@ import casadi as ca
 import numpy as np
 
 from ...casadi_buffers import BufferedFunction
+from ...errors import backticked as _ticks  # (the name location and continuation import)
 from ...kernels import check_kernel, kernel_function
 from ._linalg import _pencil_eig
-
-
-def _ticks(names) -> str:
-    return ", ".join(f"`{n}`" for n in names)
 
 
 class _Evaluator(BufferedFunction):
