@@ -8,7 +8,7 @@ import numpy as np
 
 from .frames import branch_columns, dataframe
 from .jsonout import json_number
-from .resultview import result_type
+from .resultview import plain, result_type
 
 #: event kinds of the undamped second-order model, in the language of the issue
 EVENT_KINDS = ("flutter-onset", "flutter-end", "flutter-to-divergence", "divergence-to-flutter",
@@ -241,8 +241,7 @@ class ParameterSweep:
         return {"parameter": self.parameter, "units": self.units,
                 "eigenvalue_units": f"1/{self.time_units}",
                 "values": [json_number(v) for v in self.values],
-                "eigenvalues": [[{"re": json_number(z.real), "im": json_number(z.imag)} for z in row]
-                                for row in self.eigenvalues],
+                "eigenvalues": plain(self.eigenvalues),        # {"re", "im"} each
                 "max_real": [json_number(v) for v in self.max_real],
                 "status": self.status,
                 "equilibrium_converged": [bool(c) for c in self.converged]}

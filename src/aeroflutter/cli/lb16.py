@@ -52,10 +52,6 @@ def _model(args) -> LB16:
     return LB16(params, _options(args))
 
 
-def _pairs_of(eigs):
-    return [[float(z.real), float(z.imag)] for z in eigs]
-
-
 def _print_json(obj, args, model=None) -> None:
     """``obj`` after the shared header (:func:`lb16_output.lb_header`)."""
     output.print_json(lb_header(args, model), obj)
@@ -98,10 +94,9 @@ def _fixed_point_dict(model, fp, stab, args):
             "roots_theta_deg": list(fp.roots_theta_deg), "residual": fp.residual,
             "status": fp.status, "message": fp.message,
             "C_N1": model.C_N1, "alpha_1": model.alpha_1,
-            "eigenvalues": {"full": _pairs_of(stab.eigenvalues_full),
-                            "simplified": _pairs_of(stab.eigenvalues_simplified)},
-            "critical_other_x_hat_branch": {k: None if v is None else [v.real, v.imag]
-                                            for k, v in other.items()},
+            "eigenvalues": {"full": stab.eigenvalues_full,         # [re, im] pairs (jsonout)
+                            "simplified": stab.eigenvalues_simplified},
+            "critical_other_x_hat_branch": other,
             "stability": {"status": stab.status, "message": stab.message,
                           "verdict": {k: stab.verdict(k) for k in ("full", "simplified")},
                           "rounding_bound": {"full": stab.rounding_full,

@@ -106,7 +106,7 @@ def cmd_eigenvalues(args):
     if args.json:
         output.print_json(_header(args, model), {
             "speeds": sweep.speeds.tolist(),
-            "eigenvalues": [[[z.real, z.imag] for z in row] for row in sweep.eigenvalues]})
+            "eigenvalues": sweep.eigenvalues})         # [re, im] pairs (jsonout)
     if args.plot:
         from ..models.threedof.figures import labels_of, plot_root_locus
         # the exact boundaries are those of the undamped system; a damped model has none
