@@ -82,6 +82,9 @@ def test_json_number_is_the_one_non_finite_rule():
             return lambda r: {"y": NAN if r["x"] < 0 else r["x"] / 2, "n": 1.0,
                               "status": "ok"}
 
+    from aeroflutter.models.lb16.uncertainty import _spearman
+    assert _spearman(np.array([1.0, 2.0, NAN, 4.0]), np.arange(4.0)) is None
+    assert _spearman(np.arange(4.0), -np.arange(4.0)) == -1.0
     a = Half()
     assert evaluate_row(a, a.build(), {"x": -1.0})["y"] is None      # NaN never stored
     assert evaluate_row(a, a.build(), {"x": 3.0}) == {"y": 1.5, "n": 1, "status": "ok",

@@ -31,6 +31,7 @@ from pathlib import Path
 import numpy as np
 
 from ...errors import backticked
+from ...jsonout import json_number
 from ...sweeps import Samples, sweep
 from ...sweeps.inputs import Distribution
 from .analyses import TABLE_INPUTS, HopfAnalysis
@@ -182,7 +183,7 @@ def _spearman(x: np.ndarray, y: np.ndarray):
     if x.size < 3 or np.ptp(x) == 0 or np.ptp(y) == 0:
         return None
     rho = spearmanr(x, y).statistic
-    return float(rho) if math.isfinite(rho) else None
+    return json_number(rho)          # None where rho is undefined (NaN)
 
 
 def uncertainty_study(theta0_deg: float, mach: float, omega_bar: float, samples: int, *,
