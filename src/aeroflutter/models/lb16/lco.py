@@ -25,8 +25,8 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ...system import System
-from ...solvers.bifurcation.shooting import (PeriodicOrbit, ShootingDiscretisation,
-                                             SwitchedField)
+from ...solvers.bifurcation.periodic_continuation import PeriodicOrbit
+from ...solvers.bifurcation.shooting import ShootingDiscretisation, SwitchedField
 from ...solvers.bifurcation.shooting_orbits import (TimeCheck, periodic_orbit, settled_motion,
                                                     time_check)
 from .layout import OPTION_NAMES, OPTION_VALUES, PARAMETER_NAMES, SWITCH, X13
@@ -78,8 +78,8 @@ class LBOrbit:
     status : "converged" (and the check passed where run), "check-failed", or the status of
         the shooting/free response ("not-settled", "grazing", ...).
     message : account.
-    orbit : the shooting :class:`PeriodicOrbit`, or the collocation orbit of the frozen
-        route (both with the profile ``t``, ``x``); None without an orbit.
+    orbit : the :class:`PeriodicOrbit` (shooting, or collocation on the frozen route), with
+        its profile ``t``, ``x``; None without an orbit.
     """
 
     mu: float
@@ -130,15 +130,15 @@ def _mean(t, y) -> float:
 def describe_orbit(o: PeriodicOrbit, system: str, switches: str, check=None) -> LBOrbit:
     """The model-B view of a generic orbit (theta in degrees, time in S)."""
     if o.status != "converged":
-        return LBOrbit(o.mu, system, switches, math.nan, math.nan, o.period, False,
+        return LBOrbit(o.value, system, switches, math.nan, math.nan, o.period, False,
                        o.multipliers, {}, o.residual, None, o.status, o.message, o)
     status, msg = o.status, o.message
     if check is not None and not check.passed:
         status, msg = "check-failed", msg + "; " + check.message
     elif check is not None:
         msg += "; " + check.message
-    return LBOrbit(mu=o.mu, system=system, switches=switches,
-                   amplitude_deg=math.degrees(o.amplitude(X13)),
+    return LBOrbit(mu=o.value, system=system, switches=switches,
+                   amplitude_deg=math.degrees(o.amplitude[X13]),
                    mean_deg=math.degrees(_mean(o.t, o.x[:, X13])), period_S=o.period,
                    stable=o.stable, floquet=o.multipliers,
                    switch_crossings=dict(o.switch_crossings), residual=o.residual,
@@ -449,7 +449,7 @@ def _live_branch(bid, first, model_at, lo, hi, step, max_step, max_steps, system
                  say) -> LCOBranch:
     """Continue the orbit ``first`` both ways (:func:`_continue_live`) and check its
     orbits."""
-    from ...solvers.bifurcation.shooting import SwitchingError, describe
+    from ...solvers.bifurcation.shooting import describe
     o0 = first.orbit
     sys_ = lb16_system(model_at(first.mu), system, "live")
     disc = discretisation(sys_, o0.x0, o0.period)
@@ -470,11 +470,7 @@ def _live_branch(bid, first, model_at, lo, hi, step, max_step, max_steps, system
         if not g.residual <= res_tol:
             rejected.append((g.value, f"residual {g.residual:.3g} above {res_tol:.3g}"))
             continue
-        try:
-            po = describe(disc, g.u, g.value, PARAMETER, g.residual)
-        except SwitchingError as exc:
-            rejected.append((g.value, exc.message))
-            continue
+        po = describe(g)    # the branch's orbit carries its multipliers and profile
         chk = time_check(sys_.with_values(**{PARAMETER: g.value}), po, X13)
         lb = describe_orbit(po, system, "live", chk)
         if lb.status != "converged":

@@ -69,7 +69,9 @@ _IMAG = 1e-8      # relative |Im| below which a multiplier is real
 @result_type
 @dataclass(frozen=True)
 class PeriodicOrbit:
-    """One periodic orbit of a branch.
+    """One periodic orbit of any discretisation (collocation or shooting), with its stability:
+    a point of a branch (:func:`continue_orbits`) or a single corrected orbit
+    (:func:`~aeroflutter.solvers.bifurcation.shooting.orbit`); built by :func:`orbit_at`.
 
     Attributes
     ----------
@@ -85,7 +87,16 @@ class PeriodicOrbit:
     error_estimate : the discretisation's error estimate (collocation: relative defect),
         None when it has none.
     u : the discretisation's unknowns, on the mesh of the time the orbit was computed (a
-        remeshing discretisation restarts from ``t``, ``x`` instead).
+        remeshing discretisation restarts from ``t``, ``x`` instead); its first n entries
+        are the start point :attr:`x0`.
+    crossings : the switch crossings over one period (shooting's
+        :class:`~aeroflutter.solvers.bifurcation.shooting.SwitchCrossing`, in time order);
+        () for a discretisation without switches.
+    switch_crossings : {switch: crossings per period} of every live switch ({} without).
+    status : "converged", or why a single orbit failed (a
+        :class:`~aeroflutter.solvers.bifurcation.shooting.Correction` status: the profile
+        and multipliers are then empty).
+    message : account.
     """
 
     parameter: str
@@ -99,6 +110,15 @@ class PeriodicOrbit:
     residual: float
     error_estimate: float | None
     u: np.ndarray = field(repr=False, default=None)
+    crossings: tuple = ()
+    switch_crossings: dict = field(default_factory=dict)
+    status: str = "converged"
+    message: str = ""
+
+    @property
+    def x0(self) -> np.ndarray:
+        """(n,) the start point, t = 0 (shooting: on the phase hyperplane)."""
+        return self.u[:self.x.shape[1]]
 
     @property
     def amplitude(self) -> np.ndarray:
@@ -278,6 +298,7 @@ class _Engine:
         self.tol = tol
         self.max_iter = max_iter
         self.error = None            # the ComputationError of the last failed corrector
+        self.jacobian = None         # (y, Ju, Jmu) of the last converged corrector
         size = disc.size
         self.w = np.concatenate([np.full(size, 1.0 / size), [1.0]])
 
@@ -286,12 +307,14 @@ class _Engine:
 
     def correct(self, y_pred, row, target):
         """Newton on [r(y); row . y - target] from y_pred: ((y, iterations, max |r|), "")
-        or (None, reason). Converged when max |r| <= tol (1 + max |u| over the states, T excluded) and the last row to
-        tol (1 + |target|)."""
+        or (None, reason). Converged when max |r| <= tol (1 + max |u| over the states, T
+        excluded) and the last row to tol (1 + |target|); the Jacobian evaluated at the
+        converged point is kept (:attr:`jacobian`) for the tangent there."""
         d = self.d
         y = y_pred.copy()
         res_prev = math.inf
         self.error = None
+        self.jacobian = None
         for it in range(self.max_iter + 1):
             try:
                 r, Ju, Jmu = d.residual(y[:-1], y[-1])
@@ -304,6 +327,7 @@ class _Engine:
                 return None, "non-finite residual"
             if res <= self.tol * (1 + np.abs(y[:-2]).max()) and \
                     abs(g[-1]) <= self.tol * (1 + abs(target)):
+                self.jacobian = (y, Ju, Jmu)
                 return (y, it, res), ""
             if it == self.max_iter:
                 break
@@ -317,8 +341,15 @@ class _Engine:
         return None, f"no convergence in {self.max_iter} iterations (max |r| {res:.3g})"
 
     def tangent(self, y, t_prev):
-        """Unit (W-norm) tangent at y, oriented along t_prev; None when singular."""
-        _r, Ju, Jmu = self.d.residual(y[:-1], y[-1])
+        """Unit (W-norm) tangent at y, oriented along t_prev; None when singular. The
+        Jacobian is the corrector's when it converged at y (:attr:`jacobian`: the same
+        numbers, the discretisation's phase reference being unchanged in between), else it
+        is evaluated."""
+        jac = self.jacobian
+        if jac is not None and np.array_equal(jac[0], y):
+            _y, Ju, Jmu = jac
+        else:
+            _r, Ju, Jmu = self.d.residual(y[:-1], y[-1])
         rhs = np.zeros(self.d.size + 1)
         rhs[-1] = 1.0
         t = _solve(_bordered(Ju, Jmu, self.w * t_prev), rhs)
@@ -328,16 +359,29 @@ class _Engine:
         return t if np.dot(self.w * t, t_prev) >= 0 else -t
 
     def orbit(self, y, res) -> PeriodicOrbit:
-        d = self.d
-        u, mu = y[:-1], float(y[-1])
-        mult = np.asarray(d.multipliers(u, mu), complex)
-        mult = mult[np.argsort(-np.abs(mult), kind="stable")]
-        z, err = _nontrivial(mult)
-        t, x = d.profile(u, mu)
-        est = getattr(d, "error_estimate", None)
-        return PeriodicOrbit(self.parameter, mu, float(d.period(u)), t, x, mult, err,
-                             bool(np.all(np.abs(z) < 1)), float(res),
-                             None if est is None else float(est(u, mu)), u.copy())
+        return orbit_at(self.d, y[:-1], y[-1], self.parameter, res)
+
+
+def orbit_at(disc: PeriodicDiscretisation, u, mu, parameter: str, residual: float,
+             message: str = "") -> PeriodicOrbit:
+    """The :class:`PeriodicOrbit` of the solution ``u`` of ``disc`` at ``mu`` (max |r| =
+    ``residual``): multipliers, profile, the error estimate where the discretisation has
+    one (``error_estimate``) and its switch crossings where it has them (``crossings`` and
+    ``switch_names``, shooting). The discretisation's caches (e.g. shooting's flows of the
+    last residual call at ``u``) are reused."""
+    u, mu = np.array(u, dtype=float), float(mu)
+    mult = np.asarray(disc.multipliers(u, mu), complex)
+    mult = mult[np.argsort(-np.abs(mult), kind="stable")]
+    z, err = _nontrivial(mult)
+    t, x = disc.profile(u, mu)
+    est = getattr(disc, "error_estimate", None)
+    cross = tuple(disc.crossings(u, mu)) if hasattr(disc, "crossings") else ()
+    names = getattr(disc, "switch_names", ())
+    return PeriodicOrbit(parameter, mu, float(disc.period(u)), t, x, mult, err,
+                         bool(np.all(np.abs(z) < 1)), float(residual),
+                         None if est is None else float(est(u, mu)), u, cross,
+                         {nm: sum(c.switch == nm for c in cross) for nm in names},
+                         "converged", message)
 
 
 def correct_orbit(disc: PeriodicDiscretisation, u, mu, *, tol: float = 1e-10,
@@ -412,7 +456,8 @@ def continue_orbits(disc: PeriodicDiscretisation, u0, mu0, *, parameter: str = "
     y = np.concatenate([np.asarray(u0, float), [float(mu0)]])
     try:
         disc.accept(y[:-1], y[-1])
-        r0, _Ju, _Jmu = disc.residual(y[:-1], y[-1])
+        r0, Ju0, Jmu0 = disc.residual(y[:-1], y[-1])
+        eng.jacobian = (y, Ju0, Jmu0)
     except ComputationError as exc:
         return OrbitBranch(parameter, (), (), error_status(exc),
                            f"at the start: {_error_message(exc)}")

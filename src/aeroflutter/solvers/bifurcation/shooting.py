@@ -47,13 +47,13 @@ vanishes. It follows the ``PeriodicDiscretisation`` protocol of
 from __future__ import annotations
 
 import math
-from collections import Counter
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import casadi as ca
 import numpy as np
 
 from ...errors import ComputationError
+from .periodic_continuation import PeriodicOrbit, orbit_at
 from ...resultview import result_type
 
 EPS = np.finfo(float).eps
@@ -524,6 +524,11 @@ class ShootingDiscretisation:
     def size(self) -> int:
         return self.segments * self.n + 1
 
+    @property
+    def switch_names(self) -> tuple:
+        """The live switches (events), as counted in an orbit's ``switch_crossings``."""
+        return self.switched.switch_names
+
     def _direction(self, x, mu) -> np.ndarray:
         side = self.switched.sides(x, mu)
         f = self.switched.rate(x, mu, np.where(side > 0, 1.0, 0.0))
@@ -719,90 +724,39 @@ def correct(disc, u, mu, *, tol: float = 1e-9, max_iter: int = 12) -> Correction
 
 
 # ---------------------------------------------------------------------------------------------
-# orbits of a System
+# one orbit
 # ---------------------------------------------------------------------------------------------
-@result_type
-@dataclass(frozen=True)
-class PeriodicOrbit:
-    """A periodic orbit of a switched system, with its stability.
-
-    Attributes
-    ----------
-    x0 : start point (on the phase hyperplane).
-    period : T [time units of the model].
-    mu : parameter value; parameter : its name.
-    multipliers : Floquet multipliers (eigenvalues of the saltation-corrected monodromy),
-        decreasing modulus, the trivial one included.
-    trivial_error : |lambda - 1| of the multiplier nearest 1 (a check of the monodromy).
-    stable : every non-trivial multiplier inside the unit circle.
-    crossings : the switch crossings over one period (:class:`SwitchCrossing`).
-    switch_crossings : {switch: number of crossings per period}.
-    residual : max |r| of the shooting equations.
-    t, x : profile over one period.
-    status, message : from :class:`Correction` (``"converged"`` ...).
-    """
-
-    x0: np.ndarray
-    period: float
-    mu: float
-    parameter: str
-    multipliers: np.ndarray
-    trivial_error: float
-    stable: bool
-    crossings: tuple
-    switch_crossings: dict
-    residual: float
-    t: np.ndarray
-    x: np.ndarray
-    status: str
-    message: str
-
-    def amplitude(self, k: int) -> float:
-        """Half peak-to-peak of state k over the orbit."""
-        return 0.5 * float(self.x[:, k].max() - self.x[:, k].min())
-
-
 def orbit(disc: ShootingDiscretisation, u, mu, parameter: str = "mu", *,
-          tol: float = 1e-9, profile_points: int = 2000) -> PeriodicOrbit:
-    """Correct ``u`` at ``mu`` and describe the orbit (multipliers, crossings, profile)."""
+          tol: float = 1e-9) -> PeriodicOrbit:
+    """Correct ``u`` at ``mu`` (:func:`correct`) and describe the orbit (multipliers,
+    crossings, profile: :func:`~.periodic_continuation.orbit_at`, the generic
+    :class:`~.periodic_continuation.PeriodicOrbit`)."""
     c = correct(disc, u, mu, tol=tol)
-    n = disc.n
-
-    def failed(status, message):
-        return PeriodicOrbit(x0=c.u[:n], period=float(c.u[-1]), mu=float(mu),
-                             parameter=parameter, multipliers=np.zeros(0, complex),
-                             trivial_error=math.inf, stable=False, crossings=(),
-                             switch_crossings={}, residual=c.residual, t=np.zeros(0),
-                             x=np.zeros((0, n)), status=status, message=message)
-    if not c.converged:
-        return failed(c.status, c.message)
-    try:
-        return describe(disc, c.u, mu, parameter, c.residual, c.message,
-                        profile_points=profile_points)
-    except SwitchingError as exc:  # e.g. the finer profile grid finds a grazing point
-        return failed(exc.status, f"{c.message}; then {exc.message}")
+    if c.converged:
+        try:
+            return describe(orbit_at(disc, c.u, mu, parameter, c.residual), c.message)
+        except SwitchingError as exc:  # e.g. the finer profile grid finds a grazing point
+            return failed_orbit(c.u, mu, parameter, disc.n, exc.status,
+                                f"{c.message}; then {exc.message}", c.residual)
+    return failed_orbit(c.u, mu, parameter, disc.n, c.status, c.message, c.residual)
 
 
-def describe(disc: ShootingDiscretisation, u, mu, parameter: str, residual: float,
-             message: str = "converged", *, profile_points: int = 2000) -> PeriodicOrbit:
-    """The :class:`PeriodicOrbit` of the solution ``u`` at ``mu`` (max |r| = ``residual``):
-    multipliers, crossings and profile, without correcting it (e.g. an orbit of a branch
-    continued by :func:`~aeroflutter.solvers.bifurcation.periodic_continuation.continue_orbits`).
-    Raises :class:`SwitchingError` where the flow grazes or slides."""
-    u = np.asarray(u, float)
-    lam = disc.multipliers(u, mu)
-    cross = disc.crossings(u, mu)
-    t, X = disc.profile(u, mu, profile_points)
-    k = int(np.argmin(np.abs(lam - 1.0)))
-    others = np.delete(lam, k)
-    stable = bool(np.all(np.abs(others) < 1.0))
-    counts = Counter(cr.switch for cr in cross)
-    msg = (message + f"; {len(cross)} switch crossings per period; largest non-trivial "
-           f"|multiplier| {np.abs(others).max() if others.size else 0:.6g}")
-    return PeriodicOrbit(x0=u[:disc.n].copy(), period=float(u[-1]), mu=float(mu),
-                         parameter=parameter, multipliers=lam,
-                         trivial_error=float(abs(lam[k] - 1.0)), stable=stable,
-                         crossings=cross,
-                         switch_crossings={nm: counts.get(nm, 0)
-                                           for nm in disc.switched.switch_names},
-                         residual=float(residual), t=t, x=X, status="converged", message=msg)
+def failed_orbit(u, mu, parameter: str, n: int, status: str, message: str,
+                 residual: float = math.inf) -> PeriodicOrbit:
+    """A :class:`~.periodic_continuation.PeriodicOrbit` with no orbit: empty profile and
+    multipliers, the unknowns ``u`` reached (its start point the guess), ``status``."""
+    u = np.asarray(u, float).ravel()
+    return PeriodicOrbit(parameter, float(mu), float(u[-1]), np.zeros(0), np.zeros((0, n)),
+                         np.zeros(0, complex), math.inf, False, float(residual), None, u,
+                         status=status, message=message)
+
+
+def describe(o: PeriodicOrbit, message: str = "converged") -> PeriodicOrbit:
+    """``o`` (an orbit of a shooting discretisation, computed by
+    :func:`~.periodic_continuation.orbit_at`, e.g. along a branch of
+    :func:`~.periodic_continuation.continue_orbits`) with ``message`` followed by the account
+    of its crossings and largest non-trivial multiplier; nothing is recomputed."""
+    others = o.nontrivial
+    return replace(o, message=message + f"; {len(o.crossings)} switch crossings per period; "
+                   f"largest non-trivial |multiplier| "
+                   f"{np.abs(others).max() if others.size else 0:.6g}")

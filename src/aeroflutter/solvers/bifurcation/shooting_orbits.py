@@ -8,7 +8,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .shooting import (PeriodicOrbit, ShootingDiscretisation, SwitchedField, SwitchingError,
+from .periodic_continuation import PeriodicOrbit
+from .shooting import (ShootingDiscretisation, SwitchedField, SwitchingError, failed_orbit,
                        orbit)
 from ...resultview import result_type
 
@@ -97,12 +98,8 @@ def periodic_orbit(system, x0, period, parameter: str, *, segments: int = 1,
                                       period, segments=segments, samples=samples)
         u = disc.initial_u(x0, period, mu)
     except SwitchingError as exc:
-        n = system.n
-        return PeriodicOrbit(x0=np.asarray(x0, float), period=float(period), mu=float(mu),
-                             parameter=parameter, multipliers=np.zeros(0, complex),
-                             trivial_error=math.inf, stable=False, crossings=(),
-                             switch_crossings={}, residual=math.inf, t=np.zeros(0),
-                             x=np.zeros((0, n)), status=exc.status, message=exc.message)
+        return failed_orbit(np.concatenate([np.asarray(x0, float).ravel(), [float(period)]]),
+                            mu, parameter, system.n, exc.status, exc.message)
     return orbit(disc, u, mu, parameter, tol=tol)
 
 
@@ -168,7 +165,7 @@ def time_check(system, o: PeriodicOrbit, state: int, *, periods: int = 4,
     last = tr.x[-per_period - 1:, state]
     amp = 0.5 * float(last.max() - last.min())
     sm = settled_motion(tr.t, tr.x, state, cycles=periods - 1)
-    amp_o = o.amplitude(state)
+    amp_o = float(o.amplitude[state])
     d_amp = abs(amp - amp_o) / max(abs(amp_o), 1e-300)
     d_per = abs(sm.period - o.period) / o.period if math.isfinite(sm.period) else math.inf
     passed = bool(d_amp <= tol and d_per <= tol)
