@@ -301,7 +301,7 @@ def test_system_orbit_from_a_live_free_response():
     assert o.status == "converged", o.message
     ref = orbit_from_free_response(model, system="simplified", switches="live", check=False)
     assert o.period == pytest.approx(ref.period_S, rel=1e-6)
-    assert math.degrees(o.amplitude(X13)) == pytest.approx(ref.amplitude_deg, rel=1e-6)
+    assert math.degrees(o.amplitude[X13]) == pytest.approx(ref.amplitude_deg, rel=1e-6)
     assert o.switch_crossings == ref.switch_crossings == {
         "f10_attached": 2, "f12_attached": 4, "vortex": 2, "xhat_x10": 0}
 

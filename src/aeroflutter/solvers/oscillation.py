@@ -1,4 +1,19 @@
-"""The settled oscillation at the end of a time response: amplitude, mean, period, drift.
+"""The settled oscillation at the end of a time response: section returns and period
+(:func:`section_returns`, the one period detector of the toolkit), amplitude, mean, drift
+(:func:`settled_oscillation`).
+
+A sampled response x(t) is cut by the Poincare section x[state] = level: its upward
+crossings (linear interpolation between the samples, of the time and of the whole state)
+are the returns to the section, and the mean spacing of the last ``cycles`` returns is the
+period. A motion that repeats only every k crossings (after a period doubling) is found by
+taking every k-th crossing; the spread max |spacing - period| / period of those returns
+says whether the motion is periodic. The callers choose the level (the mid-level of the
+tail of the record, or of an orbit) and the reading: a start point and period for shooting
+(:func:`~aeroflutter.solvers.bifurcation.shooting_orbits.settled_motion`), one period of
+samples for collocation (:func:`~aeroflutter.solvers.bifurcation.periodic.orbit_from_trajectory`),
+the time-integration check of an orbit
+(:func:`~aeroflutter.solvers.bifurcation.lco.check_orbit`), and the amplitude and drift
+below.
 
 A limit cycle reached by time integration (``System.simulate``) is measured on one state:
 the up-crossings of its mean level give the periods, and the last ``cycles`` periods give the
@@ -61,6 +76,75 @@ class SettledOscillation:
                 "status": self.status, "message": self.message}
 
 
+@dataclass(frozen=True)
+class SectionReturns:
+    """The upward crossings of a section x[state] = level by a sampled response, and the
+    period of its last returns (:func:`section_returns`).
+
+    Attributes
+    ----------
+    level : the section [state units].
+    times : (k,) every upward crossing time, in order [time units].
+    states : (k, n) the state there (linear interpolation between the samples).
+    returns : the crossing times used for the period: the last ``cycles`` + 1 of every
+        ``multiple``-th crossing (empty when there are too few crossings).
+    period : (returns[-1] - returns[0]) / cycles [time units]; NaN without returns.
+    spread : max |spacing - period| / period over the returns [1]; inf without returns.
+    multiple : crossings per period (1, or k > 1 for a motion repeating every k crossings).
+    status : "periodic" (spread <= ``tol``), "not-periodic" (no multiple up to
+        ``max_multiple`` within ``tol``: the closest one is reported) or "too-few" (fewer
+        than ``cycles`` + 1 crossings).
+    """
+
+    level: float
+    times: np.ndarray
+    states: np.ndarray
+    returns: np.ndarray
+    period: float
+    spread: float
+    multiple: int
+    status: str
+
+    @property
+    def periodic(self) -> bool:
+        return self.status == "periodic"
+
+
+def section_returns(t, x, state: int, level: float, *, cycles: int | None = None,
+                    tol: float = math.inf, max_multiple: int = 1) -> SectionReturns:
+    """The returns of the sampled response ``x`` (k, n) at times ``t`` (k,) to the section
+    x[state] = ``level`` (module docstring): the upward crossings (y[i] < level <= y[i+1],
+    y = x[:, state], crossing at the fraction w = (level - y[i]) / (y[i+1] - y[i]) of the
+    interval, for the time and the state), and the smallest multiple k <= ``max_multiple`` of
+    crossings per period whose last ``cycles`` returns (default: every crossing, k = 1) agree
+    to ``tol`` (relative spread)."""
+    t = np.asarray(t, dtype=float)
+    x = np.asarray(x, dtype=float)
+    y = x[:, state]
+    up = np.flatnonzero((y[:-1] < level) & (y[1:] >= level))
+    w = (level - y[up]) / (y[up + 1] - y[up])
+    tc = t[up] + w * (t[up + 1] - t[up])
+    xc = x[up] + w[:, None] * (x[up + 1] - x[up])
+    if cycles is None:
+        cycles, max_multiple = max(tc.size - 1, 1), 1
+    best = None
+    for k in range(1, int(max_multiple) + 1):
+        if tc.size < k * cycles + 1:
+            break
+        ret = tc[::-k][:cycles + 1][::-1]
+        period = float((ret[-1] - ret[0]) / cycles)
+        spread = float(np.abs(np.diff(ret) - period).max() / period)
+        if best is None or spread < best[2]:
+            best = (k, period, spread, ret)
+        if spread <= tol:
+            return SectionReturns(float(level), tc, xc, ret, period, spread, k, "periodic")
+    if best is None:
+        return SectionReturns(float(level), tc, xc, np.zeros(0), math.nan, math.inf, 1,
+                              "too-few")
+    k, period, spread, ret = best
+    return SectionReturns(float(level), tc, xc, ret, period, spread, k, "not-periodic")
+
+
 def _extremum(x, k):
     """Value of the parabola through samples k-1, k, k+1 at its vertex (x[k] at the ends)."""
     if k == 0 or k == len(x) - 1:
@@ -97,7 +181,9 @@ def settled_oscillation(trajectory, state: str, *, cycles: int = 5, rtol: float 
         raise ValueError(f"`cycles` must be >= 1, got {cycles}")
     cycles = int(cycles)
     t = np.asarray(trajectory.t, dtype=float)
-    x = np.asarray(trajectory.x, dtype=float)[:, names.index(state)]
+    X = np.asarray(trajectory.x, dtype=float)
+    i = names.index(state)
+    x = X[:, i]
     nan = float("nan")
     half = x[len(x) // 2:]
     if 0.5 * (half.max() - half.min()) < atol:
@@ -105,18 +191,17 @@ def settled_oscillation(trajectory, state: str, *, cycles: int = 5, rtol: float 
                                   float(half.mean()), nan, nan, cycles, "decayed",
                                   f"peak-to-peak/2 of `{state}` below {atol:g} over the last "
                                   "half of the record")
-    level = 0.5 * (half.max() + half.min())
-    up = np.nonzero((x[:-1] < level) & (x[1:] >= level))[0]
-    crossings = t[up] + (level - x[up]) * (t[up + 1] - t[up]) / (x[up + 1] - x[up])
+    sec = section_returns(t, X, i, 0.5 * (half.max() + half.min()), cycles=cycles)
+    crossings = sec.times
     if len(crossings) < 2 * cycles + 1:
         return SettledOscillation(state, nan, nan, nan, nan, cycles, "not-oscillating",
                                   f"{len(crossings)} up-crossings of the mean of `{state}`; "
                                   f"{2 * cycles + 1} needed for two windows of {cycles} periods")
-    t_last = crossings[-cycles - 1:]
+    t_last = sec.returns
     t_before = crossings[-2 * cycles - 1:-cycles]
     amp, mean = _window(t, x, t_last[0], t_last[-1])
     amp0, _ = _window(t, x, t_before[0], t_before[-1])
-    period = float((t_last[-1] - t_last[0]) / cycles)
+    period = sec.period
     drift = abs(amp - amp0) / amp
     status = "settled" if drift <= rtol else "drifting"
     return SettledOscillation(state, amp, mean, period, drift, cycles, status,

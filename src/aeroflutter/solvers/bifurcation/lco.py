@@ -27,6 +27,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ...results import json_number
+from ..oscillation import section_returns
 from .lyapunov import first_lyapunov
 from .periodic import Collocation, orbit_from_trajectory
 from .periodic_continuation import PeriodicOrbit, continue_orbits, correct_orbit
@@ -272,10 +273,10 @@ def check_orbit(system, orbit: PeriodicOrbit, name: str, state: int, *, periods:
     dev = float(np.abs(y - ref).max() / amp)
     last = traj.t >= (periods - 1) * T
     amp_sim = 0.5 * float(np.ptp(y[last]))
-    level = float(0.5 * (orbit.x[:, state].max() + orbit.x[:, state].min()))
-    up = np.flatnonzero((y[:-1] < level) & (y[1:] >= level))
-    tc = traj.t[up] + (level - y[up]) * (traj.t[up + 1] - traj.t[up]) / (y[up + 1] - y[up])
-    T_sim = float(np.diff(tc).mean()) if tc.size >= 2 else nan
+    # the period from every return to the section at the orbit's own mid-level
+    sec = section_returns(traj.t, traj.x, state,
+                          float(0.5 * (orbit.x[:, state].max() + orbit.x[:, state].min())))
+    T_sim = sec.period
     allow = tol * growth
     errs = (dev, abs(amp_sim - amp) / amp, abs(T_sim - T) / T if math.isfinite(T_sim) else nan)
     ok = all(math.isfinite(e) and e <= allow for e in errs)

@@ -49,6 +49,7 @@ import scipy.sparse as sps
 from numpy.polynomial.legendre import leggauss
 
 from .problem import HopfProblem
+from ..oscillation import section_returns
 from ...resultview import result_type
 
 
@@ -129,8 +130,8 @@ def orbit_from_trajectory(t, x, *, periods: int = 4, rtol: float = 1e-3,
     """The last period of a settled oscillation ``x(t)`` (a starting orbit).
 
     The tracked state (``state``, default the one of largest peak-to-peak in the last third)
-    is cut at its mid-level by linear interpolation between samples; the up-crossing times
-    give the periods. The motion is periodic when the last ``periods`` periods agree to
+    is cut at its mid-level there (:func:`~aeroflutter.solvers.oscillation.section_returns`:
+    linear interpolation between samples); the up-crossing times give the periods. The motion is periodic when the last ``periods`` periods agree to
     ``rtol`` (relative) and their peak-to-peak amplitudes too; the returned period is the
     mean of those periods, and the samples of the last one (shifted to start at 0).
     """
@@ -149,17 +150,15 @@ def orbit_from_trajectory(t, x, *, periods: int = 4, rtol: float = 1e-3,
         return SettledOrbit(t, x, nan, 0.5 * float(ptp[i]), i, nan, "equilibrium",
                             f"the motion decayed to a fixed point (peak-to-peak {ptp[i]:.3g})")
     y = x[:, i]
-    level = 0.5 * (tail[:, i].max() + tail[:, i].min())
-    up = np.flatnonzero((y[:-1] < level) & (y[1:] >= level))
-    tc = t[up] + (level - y[up]) * (t[up + 1] - t[up]) / (y[up + 1] - y[up])
-    if tc.size < periods + 1:
+    sec = section_returns(t, x, i, 0.5 * (tail[:, i].max() + tail[:, i].min()),
+                          cycles=periods)
+    tc = sec.times
+    if sec.status == "too-few":
         return SettledOrbit(t, x, nan, 0.5 * float(ptp[i]), i, nan, "not-settled",
                             f"only {max(tc.size - 1, 0)} full oscillations of state {i}; need "
                             f"{periods}")
-    Ts = np.diff(tc[-periods - 1:])
-    T = float(Ts.mean())
-    spread = float(np.abs(Ts - T).max() / T)
-    amps = [np.ptp(y[(t >= a) & (t <= b)]) for a, b in zip(tc[-periods - 1:-1], tc[-periods:])]
+    T, spread, ret = sec.period, sec.spread, sec.returns
+    amps = [np.ptp(y[(t >= a) & (t <= b)]) for a, b in zip(ret[:-1], ret[1:])]
     amp_spread = float((max(amps) - min(amps)) / max(amps))
     if spread > rtol or amp_spread > rtol:
         return SettledOrbit(t, x, nan, 0.5 * float(ptp[i]), i, spread, "not-settled",

@@ -11,6 +11,7 @@ import numpy as np
 from .periodic_continuation import PeriodicOrbit
 from .shooting import (ShootingDiscretisation, SwitchedField, SwitchingError, failed_orbit,
                        orbit)
+from ..oscillation import section_returns
 from ...resultview import result_type
 
 
@@ -45,42 +46,30 @@ class SettledMotion:
 def settled_motion(t, x, state: int, *, cycles: int = 6, tol: float = 1e-3,
                    max_multiple: int = 4) -> SettledMotion:
     """The period of a sampled response from successive upward crossings of the Poincare
-    section x[state] = (max + min)/2 of its last third (linear interpolation of the crossing
-    times and states); the smallest multiple k <= ``max_multiple`` of crossings per period
-    whose ``cycles`` last returns agree to ``tol``."""
+    section x[state] = (max + min)/2 of its last third
+    (:func:`~aeroflutter.solvers.oscillation.section_returns`: linear interpolation of the
+    crossing times and states); the smallest multiple k <= ``max_multiple`` of crossings per
+    period whose ``cycles`` last returns agree to ``tol``."""
     t = np.asarray(t, float)
     x = np.asarray(x, float)
     y = x[:, state]
     tail = y[2 * len(y) // 3:]
-    level = 0.5 * (tail.max() + tail.min())
     if not tail.max() - tail.min() > 1e-4 * (y.max() - y.min()):
         return SettledMotion(x[-1], math.nan, math.inf, np.zeros(0), "no-oscillation",
                              f"the response decays to a fixed point (the range of its last "
                              f"third, {tail.max() - tail.min():.2g}, is below 1e-4 of the "
                              "whole record's)")
-    up = np.flatnonzero((y[:-1] < level) & (y[1:] >= level))
-    w = (level - y[up]) / (y[up + 1] - y[up])
-    tc = t[up] + w * (t[up + 1] - t[up])
-    xc = x[up] + w[:, None] * (x[up + 1] - x[up])
-    best = None
-    for k in range(1, max_multiple + 1):
-        if tc.size < k * cycles + 1:
-            break
-        ret = tc[::-k][:cycles + 1][::-1]
-        d = np.diff(ret)
-        period = float(d.mean())
-        spread = float(np.abs(d - period).max() / period)
-        if best is None or spread < best[2]:
-            best = (k, period, spread, ret)
-        if spread <= tol:
-            return SettledMotion(xc[-1], period, spread, ret, "periodic",
-                                 f"period {period:.8g} from {cycles} returns (one every {k} "
-                                 f"upward crossings), spread {spread:.2g}", k)
-    if best is None:
+    sec = section_returns(t, x, state, 0.5 * (tail.max() + tail.min()), cycles=cycles,
+                          tol=tol, max_multiple=max_multiple)
+    k, period, spread, ret = sec.multiple, sec.period, sec.spread, sec.returns
+    if sec.periodic:
+        return SettledMotion(sec.states[-1], period, spread, ret, "periodic",
+                             f"period {period:.8g} from {cycles} returns (one every {k} "
+                             f"upward crossings), spread {spread:.2g}", k)
+    if sec.status == "too-few":
         return SettledMotion(x[-1], math.nan, math.inf, np.zeros(0), "not-settled",
-                             f"only {up.size} upward crossings of the section")
-    k, period, spread, ret = best
-    return SettledMotion(xc[-1], period, spread, ret, "not-settled",
+                             f"only {sec.times.size} upward crossings of the section")
+    return SettledMotion(sec.states[-1], period, spread, ret, "not-settled",
                          f"no period within {max_multiple} upward crossings: the closest, "
                          f"{period:.8g} (one every {k}), has spread {spread:.2g} > {tol:g} "
                          "(a transient, quasi-periodic or chaotic motion)", k)
