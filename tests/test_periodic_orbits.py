@@ -133,7 +133,8 @@ def test_van_der_pol_from_a_simulation():
     assert settled.status == "periodic", settled.message
     assert settled.period == pytest.approx(6.6633, abs=1e-4)
     disc = Collocation(problem, "mu", {"mu": 1.0}, intervals=40, degree=4)
-    u, res, status, msg = correct_orbit(disc, disc.initial_guess(settled.t, settled.x), 1.0)
+    c = correct_orbit(disc, disc.initial_guess(settled.t, settled.x), 1.0)
+    u, status, msg = c.u, c.status, c.message
     assert status == "converged", msg
     assert disc.period(u) == pytest.approx(6.6633, abs=5e-5)
     assert disc.period(u) == pytest.approx(vdp_period(1.0), rel=1e-8)
@@ -149,7 +150,8 @@ def test_van_der_pol_from_a_simulation():
         assert o.nontrivial[0] == pytest.approx(liouville, rel=1e-6, abs=1e-12)
     # an orbit in the middle, corrected at mu = 2 from its neighbour
     near = min(branch.orbits, key=lambda o: abs(o.value - 2.0))
-    u2, _res, status, msg = correct_orbit(disc, disc.initial_guess(near.t, near.x), 2.0)
+    c = correct_orbit(disc, disc.initial_guess(near.t, near.x), 2.0)
+    u2, status, msg = c.u, c.status, c.message
     assert status == "converged", msg
     assert disc.period(u2) == pytest.approx(vdp_period(2.0), rel=1e-8)
 
@@ -266,7 +268,8 @@ def test_isola_closes():
     t = np.linspace(0, 2 * math.pi / OMEGA, 100)
     R = math.sqrt(1.2)
     u = disc.initial_guess(t, np.column_stack([R * np.cos(OMEGA * t), R * np.sin(OMEGA * t)]))
-    u, _res, status, msg = correct_orbit(disc, u, 0.0)
+    c = correct_orbit(disc, u, 0.0)
+    u, status, msg = c.u, c.status, c.message
     assert status == "converged", msg
     branch = continue_orbits(disc, u, 0.0, bounds=(-1, 1), step=0.02, max_step=0.05,
                              max_steps=200)
@@ -301,8 +304,9 @@ def test_period_diverging_at_a_saddle_node_on_the_cycle():
     t = np.linspace(0, T, 400)
     th = solve_ivp(lambda _t, y: [2 - math.sin(y[0])], (0, T), [0.0], t_eval=t,
                    rtol=1e-12, atol=1e-12).y[0]
-    u, _res, status, msg = correct_orbit(disc, disc.initial_guess(t, np.column_stack(
+    c = correct_orbit(disc, disc.initial_guess(t, np.column_stack(
         [np.cos(th), np.sin(th)])), 2.0)
+    u, status, msg = c.u, c.status, c.message
     assert status == "converged", msg
     branch = continue_orbits(disc, u, 2.0, bounds=(0.5, 3.0), direction=-1.0, step=0.05,
                              max_step=0.2, max_steps=300)
@@ -324,7 +328,8 @@ def test_mesh_too_coarse():
                     [0.1, 0.0], rtol=1e-10, atol=1e-12, max_step=0.05)
     settled = orbit_from_trajectory(sol.t, sol.y.T)
     disc = Collocation(problem, "mu", {"mu": 1.0}, intervals=4, degree=2)
-    u, _res, status, msg = correct_orbit(disc, disc.initial_guess(settled.t, settled.x), 1.0)
+    c = correct_orbit(disc, disc.initial_guess(settled.t, settled.x), 1.0)
+    u, status, msg = c.u, c.status, c.message
     assert status == "converged", msg
     assert disc.error_estimate(u, 1.0) > 1e-2
     branch = continue_orbits(disc, u, 1.0, bounds=(0.5, 2.0), step=0.05)
@@ -351,7 +356,8 @@ def test_period_doubling_of_the_rossler_orbit():
     settled = orbit_from_trajectory(sol.t, sol.y.T)
     assert settled.status == "periodic", settled.message
     disc = Collocation(problem, "c", {"c": 2.5}, intervals=40, degree=4)
-    u, _res, status, msg = correct_orbit(disc, disc.initial_guess(settled.t, settled.x), 2.5)
+    c = correct_orbit(disc, disc.initial_guess(settled.t, settled.x), 2.5)
+    u, status, msg = c.u, c.status, c.message
     assert status == "converged", msg
     branch = continue_orbits(disc, u, 2.5, parameter="c", bounds=(2.5, 3.2), step=0.05,
                              max_step=0.1)

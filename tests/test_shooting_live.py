@@ -16,8 +16,9 @@ import numpy as np
 import pytest
 from scipy.integrate import quad
 
+from aeroflutter.solvers.bifurcation.periodic_continuation import correct_orbit
 from aeroflutter.solvers.bifurcation.shooting import (ShootingDiscretisation, SwitchedField,
-                                                      SwitchingError, correct, orbit)
+                                                      SwitchingError, orbit)
 
 # -- (a) the planar switched oscillator ------------------------------------------------------
 W_P, W_M, B_P, B_M, A_P, A_M = 1.0, 2.0, 0.5, -0.8, 0.3, 0.7
@@ -134,7 +135,7 @@ def test_planar_grazing_is_reported(planar, c):
     with pytest.raises(SwitchingError) as err:
         disc.residual(np.array([0.0, -1.0, T]), c)
     assert err.value.status == "grazing"
-    res = correct(disc, np.array([0.0, -1.0, T]), c)
+    res = correct_orbit(disc, np.array([0.0, -1.0, T]), c)
     assert res.status == "grazing" and "`right`" in res.message
 
 

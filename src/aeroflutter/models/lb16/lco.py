@@ -1,9 +1,9 @@
 """Limit cycles of model B (``lb16``) with live or frozen switches.
 
 The generic pieces are :mod:`aeroflutter.solvers.bifurcation.shooting` (event-located switch
-crossings, saltation-corrected monodromy, Newton at fixed mu) and
-:func:`~aeroflutter.solvers.bifurcation.periodic_continuation.continue_orbits` (the shared
-pseudo-arclength engine) on the generic :class:`~aeroflutter.system.System` of the
+crossings, saltation-corrected monodromy) and
+:mod:`~aeroflutter.solvers.bifurcation.periodic_continuation` (``correct_orbit``, Newton at
+fixed mu, and ``continue_orbits``, the shared pseudo-arclength engine) on the generic :class:`~aeroflutter.system.System` of the
 generated model, and for frozen switches :meth:`System.lco` (collocation); this module only
 binds model B's parameters and readings to a ``System``, starts an orbit from the settled
 motion of a free response (:meth:`LB16.simulate`), continues live branches
@@ -496,11 +496,10 @@ def _continue_live(disc, u0, mu0, direction, lo, hi, step, max_step, max_steps, 
     grazing point or a kink (where the crossing count changes; the engine ends with
     "grazing" or "step-too-small") by a natural
     step in mu of 0.02, 0.05 then 0.1 along the secant of the last two orbits (from the start
-    alone: in mu only), corrected at fixed mu (:func:`correct`), at most ``max_restarts``
-    times. Returns (the generic orbits in
+    alone: in mu only), corrected at fixed mu (:func:`correct_orbit`, which makes it the
+    phase reference), at most ``max_restarts`` times. Returns (the generic orbits in
     arclength order, the events, the end status)."""
-    from ...solvers.bifurcation.periodic_continuation import continue_orbits
-    from ...solvers.bifurcation.shooting import correct
+    from ...solvers.bifurcation.periodic_continuation import continue_orbits, correct_orbit
     orbits, events = [], []
     u, mu, tangent, left = np.asarray(u0, float), float(mu0), None, int(max_steps)
 
@@ -555,7 +554,7 @@ def _continue_live(disc, u0, mu0, direction, lo, hi, step, max_step, max_steps, 
                 break
             guess = b.u + sec[:-1] * (mu_new - b.value) / sec[-1]
             disc.accept(b.u, b.value)
-            c = correct(disc, guess, mu_new)
+            c = correct_orbit(disc, guess, mu_new, tol=1e-9, max_iter=12)
             if c.converged:
                 got = c
                 break
@@ -566,7 +565,6 @@ def _continue_live(disc, u0, mu0, direction, lo, hi, step, max_step, max_steps, 
         events.append(_event(br.status, b.value, f"{br.message}; stepped over to mu = "
                              f"{got.mu:.6g} (a kink of the branch where a crossing appears "
                              f"or disappears)", "stepped-over"))
-        disc.accept(got.u, got.mu)
         # the next part starts along the step just taken
         u, mu = got.u, got.mu
         tangent = np.concatenate([got.u - b.u, [got.mu - b.value]])

@@ -8,7 +8,8 @@ from .location import POINT_STATUSES, HopfPoint, locate_hopf, locate_hopf_many
 from .lyapunov import LyapunovCoefficient, first_lyapunov
 from .periodic import Collocation, PeriodicDiscretisation, SettledOrbit, orbit_from_trajectory
 from .periodic_continuation import (BRANCH_STATUSES, ORBIT_EVENT_KINDS, OrbitBranch, OrbitEvent,
-                                    PeriodicOrbit, continue_orbits, correct_orbit)
+                                    Correction, PeriodicOrbit, continue_orbits, correct_orbit,
+                                    orbit_at)
 from .periodic_start import HopfStart, start_from_hopf
 from .problem import HopfProblem
 
@@ -17,6 +18,7 @@ __all__ = [
     "detect_crossings", "Crossing", "CrossingSearch", "continue_hopf", "HopfCurve",
     "HopfCurveEvent", "POINT_STATUSES", "CURVE_STATUSES", "PeriodicDiscretisation",
     "Collocation", "SettledOrbit", "orbit_from_trajectory", "continue_orbits", "correct_orbit",
+    "Correction", "orbit_at",
     "PeriodicOrbit", "OrbitEvent", "OrbitBranch", "BRANCH_STATUSES", "ORBIT_EVENT_KINDS",
     "HopfStart", "start_from_hopf",
 ]

@@ -473,13 +473,14 @@ def lco_analysis(system, name: str, lo: float, hi: float, *, points: int = 201,
         problem = fs.hopf_problem.bind(fs._data)
         disc = Collocation(problem, name, {**dict(zip(fs.names, fs._lam())), name: v},
                            intervals=intervals, degree=degree)
-        u, res, status, msg = correct_orbit(disc, disc.initial_guess(so.t, so.x), v)
-        amp_u = 0.5 * float(np.ptp(disc.states(u)[:, i_amp])) if status == "converged" else 0
-        if status != "converged" or abs(amp_u - so.amplitude) > 0.2 * so.amplitude:
+        c = correct_orbit(disc, disc.initial_guess(so.t, so.x), v)
+        u = c.u
+        amp_u = 0.5 * float(np.ptp(disc.states(u)[:, i_amp])) if c.converged else 0
+        if not c.converged or abs(amp_u - so.amplitude) > 0.2 * so.amplitude:
             branches.append(LCOBranch(len(branches) + 1, "simulation", v, label, (), (), (),
                                       (), "not-converged",
                                       f"the settled motion at {name} = {v:.10g} ({so.message}) "
-                                      f"did not converge to an orbit ({msg})", sw, ()))
+                                      f"did not converge to an orbit ({c.message})", sw, ()))
             continue
         on = covered(v, amp_u, disc.period(u))
         if on is not None:
@@ -489,8 +490,7 @@ def lco_analysis(system, name: str, lo: float, hi: float, *, points: int = 201,
         for direction in (1.0, -1.0):
             if parts:   # the first half remeshed: the start again, on the current mesh
                 first = parts[0][0].orbits[0]
-                u, _res, _st, _msg = correct_orbit(disc, disc.initial_guess(first.t, first.x),
-                                                   v)
+                u = correct_orbit(disc, disc.initial_guess(first.t, first.x), v).u
             disc.accept(u, v)
             br = run(fs, disc, u.copy(), v, None, direction, 1e-6 * (1 + abs(eq.x[i_amp])))
             parts.append((br, direction > 0))

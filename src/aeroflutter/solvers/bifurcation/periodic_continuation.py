@@ -94,7 +94,7 @@ class PeriodicOrbit:
         () for a discretisation without switches.
     switch_crossings : {switch: crossings per period} of every live switch ({} without).
     status : "converged", or why a single orbit failed (a
-        :class:`~aeroflutter.solvers.bifurcation.shooting.Correction` status: the profile
+        :class:`Correction` status: the profile
         and multipliers are then empty).
     message : account.
     """
@@ -384,32 +384,94 @@ def orbit_at(disc: PeriodicDiscretisation, u, mu, parameter: str, residual: floa
                          "converged", message)
 
 
-def correct_orbit(disc: PeriodicDiscretisation, u, mu, *, tol: float = 1e-10,
-                  max_iter: int = 20):
-    """Newton's method on the discretisation at fixed ``mu`` from the guess ``u``, with the
-    phase reference the discretisation holds (e.g. the guess itself, set by
-    ``Collocation.initial_guess``); the converged orbit becomes the reference.
+@result_type
+@dataclass(frozen=True)
+class Correction:
+    """A periodic orbit corrected at fixed mu (:func:`correct_orbit`).
 
-    Returns (u, max |r|, status, message) with status "converged" (max |r| <= tol
-    (1 + max |u| over the states, the period excluded)) or "not-converged".
+    Attributes
+    ----------
+    u : the unknowns reached (the corrected orbit when converged).
+    mu : the parameter value.
+    residual : max |r| at ``u``.
+    iterations : Newton steps taken.
+    history : max |r| before each step.
+    status : "converged", "not-converged", "singular" (the Jacobian), or the ``status`` of a
+        :class:`~aeroflutter.system.ComputationError` the discretisation raised (shooting:
+        "grazing", "sliding", ... :data:`~.shooting.SWITCHING_STATUSES`).
+    message : account.
     """
-    u = np.array(u, dtype=float)
-    res = math.inf
-    for it in range(max_iter + 1):
-        r, Ju, _Jmu = disc.residual(u, mu)
-        res = float(np.abs(r).max()) if np.all(np.isfinite(r)) else math.inf
-        if res <= tol * (1 + np.abs(u[:-1]).max()):
-            disc.accept(u, mu)
-            return u, res, "converged", f"max |r| = {res:.3g} after {it} Newton steps"
-        if not math.isfinite(res) or it == max_iter:
-            break
-        M = Ju.tocsc() if sps.issparse(Ju) else np.asarray(Ju)
-        du = _solve(M, -r)
-        if du is None:
-            return u, res, "not-converged", f"singular Jacobian at Newton step {it}"
-        u = u + du
-    return u, res, "not-converged", f"no convergence in {max_iter} Newton steps (max |r| " \
-                                    f"{res:.3g})"
+
+    u: np.ndarray
+    mu: float
+    residual: float
+    iterations: int
+    history: tuple
+    status: str
+    message: str
+
+    @property
+    def converged(self) -> bool:
+        return self.status == "converged"
+
+
+def correct_orbit(disc: PeriodicDiscretisation, u, mu, *, tol: float = 1e-10,
+                  max_iter: int = 20) -> Correction:
+    """Newton's method on ``disc.residual(u, mu)`` at fixed ``mu`` from the guess ``u``, with
+    the phase reference the discretisation holds (e.g. the guess itself, set by
+    ``Collocation.initial_guess``), and backtracking on max |r|; the converged orbit becomes
+    the reference (``disc.accept``).
+
+    Converged when max |r| <= ``tol`` (1 + max |u| over the states, the period excluded, as
+    the continuation's corrector); "not-converged" after ``max_iter`` steps, at a non-finite
+    residual, or when halving the Newton step down to 1/64 does not decrease max |r| (from a
+    good guess Newton converges quadratically: a slow iteration is a bad guess, which the
+    caller must improve, e.g. by a shorter continuation step); "singular" when the linear
+    solve (:func:`_solve`) fails; a :class:`~aeroflutter.system.ComputationError` of the
+    discretisation (a shooting ``SwitchingError``) ends it with its status, except at a
+    trial point of the backtracking larger than 1/64 of the step, which is halved instead.
+    """
+    u = np.array(u, dtype=float).ravel()
+    mu = float(mu)
+    hist = []
+
+    def result(status, message, iterations):
+        return Correction(u, mu, hist[-1] if hist else math.inf, iterations, tuple(hist),
+                          status, message)
+    try:
+        r, J, _ = disc.residual(u, mu)
+        for it in range(max_iter + 1):
+            res = float(np.abs(r).max()) if np.all(np.isfinite(r)) else math.inf
+            hist.append(res)
+            if res <= tol * (1 + np.abs(u[:-1]).max()):
+                disc.accept(u, mu)
+                return result("converged", f"max |r| = {res:.3g} after {it} Newton steps", it)
+            if not math.isfinite(res):
+                return result("not-converged", f"non-finite residual at Newton step {it}", it)
+            if it == max_iter:
+                break
+            du = _solve(J.tocsc() if sps.issparse(J) else np.asarray(J), -r)
+            if du is None:
+                return result("singular", f"singular Jacobian at Newton step {it}", it)
+            lam, rn = 1.0, None
+            while lam >= 1.0 / 64:
+                try:
+                    rn, Jn, _ = disc.residual(u + lam * du, mu)
+                    if np.abs(rn).max() < res:
+                        break
+                except ComputationError:
+                    if lam <= 1.0 / 64:
+                        raise
+                rn = None
+                lam *= 0.5
+            if rn is None:
+                return result("not-converged", f"no decrease of max |r| = {res:.3g} along the "
+                              f"Newton step (backtracked to 1/64) after {it} steps", it)
+            u, r, J = u + lam * du, rn, Jn
+    except ComputationError as exc:
+        return result(error_status(exc), _error_message(exc), len(hist))
+    return result("not-converged", f"no convergence in {max_iter} Newton steps (max |r| "
+                                   f"{hist[-1]:.3g})", max_iter)
 
 
 def continue_orbits(disc: PeriodicDiscretisation, u0, mu0, *, parameter: str = "mu",

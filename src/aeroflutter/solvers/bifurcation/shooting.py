@@ -53,15 +53,14 @@ import casadi as ca
 import numpy as np
 
 from ...errors import ComputationError
-from .periodic_continuation import PeriodicOrbit, orbit_at
+from .periodic_continuation import PeriodicOrbit, correct_orbit, orbit_at
 from ...resultview import result_type
 
 EPS = np.finfo(float).eps
-#: statuses of :class:`SwitchingError` and of a failed :class:`Correction`
+#: statuses of :class:`SwitchingError` (and so of a failed
+#: :class:`~.periodic_continuation.Correction` of a shooting orbit)
 SWITCHING_STATUSES = ("grazing", "sliding", "integration-failed", "too-many-crossings",
                       "on-surface")
-#: statuses of :class:`Correction`
-CORRECTION_STATUSES = ("converged", "not-converged", "singular") + SWITCHING_STATUSES
 
 
 class SwitchingError(ComputationError):
@@ -645,93 +644,15 @@ class ShootingDiscretisation:
 
 
 # ---------------------------------------------------------------------------------------------
-# Newton at fixed mu (shared with the continuation engine's corrector tests)
-# ---------------------------------------------------------------------------------------------
-@dataclass(frozen=True)
-class Correction:
-    """A periodic orbit corrected at fixed mu.
-
-    Attributes
-    ----------
-    u : the corrected unknowns (x_0, ..., T).
-    mu : the parameter value.
-    residual : max |r| at ``u``.
-    iterations : Newton steps taken.
-    history : max |r| before each step.
-    status : one of :data:`CORRECTION_STATUSES`.
-    message : account.
-    """
-
-    u: np.ndarray
-    mu: float
-    residual: float
-    iterations: int
-    history: tuple
-    status: str
-    message: str
-
-    @property
-    def converged(self) -> bool:
-        return self.status == "converged"
-
-
-def correct(disc, u, mu, *, tol: float = 1e-9, max_iter: int = 12) -> Correction:
-    """Newton on ``disc.residual(u, mu)`` at fixed mu, with backtracking on max |r|.
-
-    Converged when max |r| <= ``tol`` (1 + max |u|); "not-converged" after ``max_iter``
-    steps or when backtracking to 1/64 of the Newton step does not decrease max |r| (Newton
-    converges quadratically from a good guess: a slow iteration is a bad guess, which the
-    caller must improve, e.g. by a shorter continuation step); a :class:`SwitchingError`
-    ends it with that status."""
-    u = np.asarray(u, float).ravel().copy()
-    hist = []
-    try:
-        r, J, _ = disc.residual(u, mu)
-        for it in range(max_iter + 1):
-            res = float(np.abs(r).max())
-            hist.append(res)
-            if res <= tol * (1.0 + np.abs(u).max()):
-                return Correction(u, float(mu), res, it, tuple(hist), "converged",
-                                  f"max |r| = {res:.3g} after {it} Newton steps")
-            if it == max_iter:
-                break
-            try:
-                du = np.linalg.solve(J, -r)
-            except np.linalg.LinAlgError:
-                return Correction(u, float(mu), res, it, tuple(hist), "singular",
-                                  "singular shooting Jacobian")
-            lam, rn = 1.0, None
-            while lam >= 1.0 / 64:
-                try:
-                    rn, Jn, _ = disc.residual(u + lam * du, mu)
-                    if np.abs(rn).max() < res:
-                        break
-                except SwitchingError:
-                    if lam <= 1.0 / 64:
-                        raise
-                rn = None
-                lam *= 0.5
-            if rn is None:
-                return Correction(u, float(mu), res, it, tuple(hist), "not-converged",
-                                  f"no decrease of max |r| = {res:.3g} along the Newton step "
-                                  f"(backtracked to 1/64) after {it} steps")
-            u, r, J = u + lam * du, rn, Jn
-    except SwitchingError as exc:
-        res = hist[-1] if hist else math.inf
-        return Correction(u, float(mu), res, len(hist), tuple(hist), exc.status, exc.message)
-    return Correction(u, float(mu), hist[-1], max_iter, tuple(hist), "not-converged",
-                      f"max |r| = {hist[-1]:.3g} after {max_iter} Newton steps")
-
-
-# ---------------------------------------------------------------------------------------------
 # one orbit
 # ---------------------------------------------------------------------------------------------
 def orbit(disc: ShootingDiscretisation, u, mu, parameter: str = "mu", *,
           tol: float = 1e-9) -> PeriodicOrbit:
-    """Correct ``u`` at ``mu`` (:func:`correct`) and describe the orbit (multipliers,
-    crossings, profile: :func:`~.periodic_continuation.orbit_at`, the generic
+    """Correct ``u`` at ``mu`` (:func:`~.periodic_continuation.correct_orbit`, at most 12
+    Newton steps) and describe the orbit (multipliers, crossings, profile:
+    :func:`~.periodic_continuation.orbit_at`, the generic
     :class:`~.periodic_continuation.PeriodicOrbit`)."""
-    c = correct(disc, u, mu, tol=tol)
+    c = correct_orbit(disc, u, mu, tol=tol, max_iter=12)
     if c.converged:
         try:
             return describe(orbit_at(disc, c.u, mu, parameter, c.residual), c.message)

@@ -80,7 +80,7 @@ def periodic_orbit(system, x0, period, parameter: str, *, segments: int = 1,
     """The periodic orbit of a :class:`~aeroflutter.system.System` near the guess (``x0``,
     ``period``), with its live switches as events (switches the ``System`` forces stay
     frozen: a smooth orbit), at the system's value of ``parameter``; Newton by
-    :func:`correct`, multipliers from the saltation-corrected monodromy."""
+    :func:`~.shooting.orbit`, multipliers from the saltation-corrected monodromy."""
     mu = system.values[parameter]
     try:
         disc = ShootingDiscretisation(SwitchedField.from_system(system, parameter), x0, mu,
