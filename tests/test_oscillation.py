@@ -47,3 +47,31 @@ def test_too_few_periods_and_bad_input():
         settled_oscillation(_trajectory(t, np.sin(t)), "omega")
     with pytest.raises(ValueError, match="`cycles`"):
         settled_oscillation(_trajectory(t, np.sin(t)), "theta", cycles=0)
+
+
+def test_section_returns_multiple_states_and_too_few():
+    """The one period detector (:func:`section_returns`) on sin t + 0.3 sin(t/2 + 0.4), which
+    repeats every second upward crossing of 0 (period 4 pi): with one crossing a period the
+    spacings alternate (not periodic, the closest multiple reported), with up to two it is
+    periodic with multiple 2 (period to 1e-4 relative: the crossings are linear
+    interpolations at 100 samples a radian, error (h^2/8) |y''| / |y'| ~ 1e-5 of a step). The
+    interpolated state lies on the section (to rounding), and a second state that is linear in
+    the first is interpolated exactly (2 level + 1). Too few crossings: "too-few", NaN period.
+    Without ``cycles`` every crossing is a return (the period of the whole record)."""
+    from aeroflutter.solvers.oscillation import section_returns
+    t = np.linspace(0.0, 400.0, 40001)
+    y = np.sin(t) + 0.3 * np.sin(0.5 * t + 0.4)
+    x = np.column_stack([y, 2 * y + 1])
+    one = section_returns(t, x, 0, 0.0, cycles=6, tol=1e-3)
+    assert one.status == "not-periodic" and one.multiple == 1 and one.spread > 1e-2
+    two = section_returns(t, x, 0, 0.0, cycles=6, tol=1e-3, max_multiple=2)
+    assert two.periodic and two.multiple == 2 and two.spread < 1e-6
+    assert two.period == pytest.approx(4 * np.pi, rel=1e-4)
+    assert np.array_equal(two.returns, two.times[::-2][:7][::-1])
+    assert np.abs(two.states[:, 0]).max() < 1e-15
+    assert np.abs(two.states[:, 1] - 1.0).max() < 1e-14
+    few = section_returns(t[:300], x[:300], 0, 0.0, cycles=6)
+    assert few.status == "too-few" and np.isnan(few.period) and few.returns.size == 0
+    every = section_returns(t, x, 0, 0.0)
+    assert np.array_equal(every.returns, every.times) and every.multiple == 1
+    assert every.period == (every.times[-1] - every.times[0]) / (every.times.size - 1)

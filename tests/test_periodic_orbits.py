@@ -379,3 +379,68 @@ def test_period_doubling_of_the_rossler_orbit():
     assert np.abs(z[:3] - pd.x[0]).max() < 1e-7
     mult = np.linalg.eigvals(z[3:].reshape(3, 3))
     assert np.min(np.abs(mult + 1)) < 1e-6
+
+
+class _Scalar:
+    """A two-unknown 'discretisation' u = (x, T) with r = (g(x), T - 2), for the corrector's
+    edge cases; it records the orbits it accepts."""
+
+    size, n = 2, 1
+
+    def __init__(self, g, dg):
+        self.g, self.dg, self.accepted = g, dg, []
+
+    def residual(self, u, mu):
+        x, T = u
+        return (np.array([self.g(x), T - 2.0]), np.array([[self.dg(x), 0.0], [0.0, 1.0]]),
+                np.zeros(2))
+
+    def accept(self, u, mu):
+        self.accepted.append(np.array(u))
+
+
+def test_correct_orbit_backtracks_and_reports_failures():
+    """Newton on atan(x) = 0 from x = 3 overshoots (the full step lands at -9.5, where
+    |atan| is larger): the corrector halves the step until max |r| decreases, converges
+    quadratically from there and makes the orbit the phase reference (``accept``, once).
+    A non-finite residual is "not-converged", a singular Jacobian "singular" (the step is
+    never taken), and neither is accepted."""
+    d = _Scalar(math.atan, lambda x: 1 / (1 + x * x))
+    c = correct_orbit(d, [3.0, 2.5], 0.0)
+    assert c.converged and abs(c.u[0]) < 1e-10 and c.u[1] == 2.0, c.message
+    assert all(b < a for a, b in zip(c.history, c.history[1:]))
+    assert abs(3.0 - math.atan(3.0) * 10) > 9      # the undamped step overshoots
+    assert len(d.accepted) == 1 and np.array_equal(d.accepted[0], c.u)
+    nan = _Scalar(lambda x: math.nan, lambda x: 1.0)
+    c = correct_orbit(nan, [0.0, 2.0], 0.0)
+    assert c.status == "not-converged" and "non-finite" in c.message and not nan.accepted
+    flat = _Scalar(lambda x: 1.0 + 0 * x, lambda x: 1e-17)   # pivot below 1e-14 of the largest
+    c = correct_orbit(flat, [0.0, 2.0], 0.0)
+    assert c.status == "singular" and c.iterations == 0 and not flat.accepted
+
+
+def test_tangent_reuses_the_correctors_jacobian():
+    """After a converged corrector the tangent at its point uses the Jacobian the corrector
+    evaluated there (no further residual call) and equals, bit for bit, the tangent from a
+    fresh evaluation (the phase reference is the same in between)."""
+    from aeroflutter.solvers.bifurcation.periodic_continuation import _Engine
+    problem = vdp()
+    sol = solve_ivp(lambda t, y: [y[1], (1 - y[0] ** 2) * y[1] - y[0]], (0, 60), [0.1, 0.0],
+                    rtol=1e-10, atol=1e-12, max_step=0.05)
+    settled = orbit_from_trajectory(sol.t, sol.y.T)
+    disc = Collocation(problem, "mu", {"mu": 1.0}, intervals=20, degree=4)
+    eng = _Engine(disc, "mu", (-math.inf, math.inf), 1e-9, 8)
+    y0 = np.concatenate([disc.initial_guess(settled.t, settled.x), [1.0]])
+    row = np.zeros(disc.size + 1)
+    row[-1] = 1.0
+    out, msg = eng.correct(y0, row, 1.0)
+    assert out is not None, msg
+    calls = []
+    residual = disc.residual
+    disc.residual = lambda u, mu: calls.append(mu) or residual(u, mu)
+    t_prev = row.copy()
+    t1 = eng.tangent(out[0], t_prev)
+    assert calls == []
+    eng.jacobian = None
+    t2 = eng.tangent(out[0], t_prev)
+    assert len(calls) == 1 and np.array_equal(t1, t2)

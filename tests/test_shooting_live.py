@@ -164,6 +164,47 @@ def test_planar_branch_by_continuation_up_to_the_grazing_point(planar):
         assert ob.period == pytest.approx(planar_answer(ob.value)[0], rel=1e-7)
 
 
+def test_planar_branch_orbits_carry_crossings_and_multipliers(planar):
+    """The orbits of a continued shooting branch are the same kind of result as a single
+    orbit (one ``PeriodicOrbit``): each carries its two crossings of x1 = c (on the
+    surface, to 1e-8 as in the single-orbit test) and its multipliers, which model B's live
+    branch reports without recomputing them. A recomputation after the branch (with a
+    later phase reference, hence a different event-detection grid T_ref / samples, so other
+    CVODES steps) agrees within the monodromy's own accuracy, the distance of its trivial
+    multiplier from 1 (measured: differences 0 to 6.9e-9 against trivial errors of 3.6e-9
+    to 1.8e-8); the single orbit at the branch's last c has the branch orbit's period (1e-9) and
+    multipliers (the same bound)."""
+    from aeroflutter.solvers.bifurcation.periodic_continuation import continue_orbits
+    disc, u0 = _planar_start(planar)
+    br = continue_orbits(disc, u0, C, parameter="c", bounds=(0.0, 0.6), step=0.1,
+                         max_step=0.2, min_step=1e-3, max_steps=10)
+    assert br.status == "bound" and len(br.orbits) >= 3
+    for ob in br.orbits:
+        assert ob.status == "converged" and ob.switch_crossings == {"right": 2}
+        assert [abs(cr.x[0] - ob.value) < 1e-8 for cr in ob.crossings] == [True, True]
+        fresh = disc.multipliers(ob.u, ob.value)
+        assert np.abs(fresh - ob.multipliers).max() <= ob.trivial_error
+    last = br.orbits[-1]
+    single = orbit(disc, last.u, last.value, "c")
+    assert single.switch_crossings == last.switch_crossings
+    assert single.period == pytest.approx(last.period, rel=1e-9)
+    assert np.abs(single.multipliers - last.multipliers).max() <= last.trivial_error
+
+
+def test_planar_correction_sets_the_phase_reference_and_failed_orbit(planar):
+    """The shared corrector makes a converged shooting orbit the phase reference (x_ref its
+    start point, T_ref its period); a start that grazes gives a failed orbit with the
+    grazing status, no profile and no multipliers, its start point the guess."""
+    T, _ = planar_answer()
+    disc = ShootingDiscretisation(planar, np.array([0.0, -1.1]), C, 1.05 * T, samples=100)
+    c = correct_orbit(disc, disc.initial_u(np.array([0.0, -1.1]), 1.05 * T, C), C)
+    assert c.converged and np.array_equal(disc.x_ref, c.u[:2]) and disc.period_ref == c.u[-1]
+    g = ShootingDiscretisation(planar, np.array([0.0, -1.0]), 1 - 1e-9, T, samples=100)
+    o = orbit(g, np.array([0.0, -1.0, T]), 1 - 1e-9, "c")
+    assert o.status == "grazing" and o.x.shape == (0, 2) and o.multipliers.size == 0
+    assert np.array_equal(o.x0, [0.0, -1.0]) and o.period == T and not o.stable
+
+
 class _SlidingBeyond:
     """The planar shooting discretisation whose residual raises the shooting's
     SwitchingError (status "sliding") for c > ``edge``: the engine's generic handling of a
