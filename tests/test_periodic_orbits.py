@@ -133,7 +133,8 @@ def test_van_der_pol_from_a_simulation():
     assert settled.status == "periodic", settled.message
     assert settled.period == pytest.approx(6.6633, abs=1e-4)
     disc = Collocation(problem, "mu", {"mu": 1.0}, intervals=40, degree=4)
-    u, res, status, msg = correct_orbit(disc, disc.initial_guess(settled.t, settled.x), 1.0)
+    c = correct_orbit(disc, disc.initial_guess(settled.t, settled.x), 1.0)
+    u, status, msg = c.u, c.status, c.message
     assert status == "converged", msg
     assert disc.period(u) == pytest.approx(6.6633, abs=5e-5)
     assert disc.period(u) == pytest.approx(vdp_period(1.0), rel=1e-8)
@@ -149,7 +150,8 @@ def test_van_der_pol_from_a_simulation():
         assert o.nontrivial[0] == pytest.approx(liouville, rel=1e-6, abs=1e-12)
     # an orbit in the middle, corrected at mu = 2 from its neighbour
     near = min(branch.orbits, key=lambda o: abs(o.value - 2.0))
-    u2, _res, status, msg = correct_orbit(disc, disc.initial_guess(near.t, near.x), 2.0)
+    c = correct_orbit(disc, disc.initial_guess(near.t, near.x), 2.0)
+    u2, status, msg = c.u, c.status, c.message
     assert status == "converged", msg
     assert disc.period(u2) == pytest.approx(vdp_period(2.0), rel=1e-8)
 
@@ -266,7 +268,8 @@ def test_isola_closes():
     t = np.linspace(0, 2 * math.pi / OMEGA, 100)
     R = math.sqrt(1.2)
     u = disc.initial_guess(t, np.column_stack([R * np.cos(OMEGA * t), R * np.sin(OMEGA * t)]))
-    u, _res, status, msg = correct_orbit(disc, u, 0.0)
+    c = correct_orbit(disc, u, 0.0)
+    u, status, msg = c.u, c.status, c.message
     assert status == "converged", msg
     branch = continue_orbits(disc, u, 0.0, bounds=(-1, 1), step=0.02, max_step=0.05,
                              max_steps=200)
@@ -301,8 +304,9 @@ def test_period_diverging_at_a_saddle_node_on_the_cycle():
     t = np.linspace(0, T, 400)
     th = solve_ivp(lambda _t, y: [2 - math.sin(y[0])], (0, T), [0.0], t_eval=t,
                    rtol=1e-12, atol=1e-12).y[0]
-    u, _res, status, msg = correct_orbit(disc, disc.initial_guess(t, np.column_stack(
+    c = correct_orbit(disc, disc.initial_guess(t, np.column_stack(
         [np.cos(th), np.sin(th)])), 2.0)
+    u, status, msg = c.u, c.status, c.message
     assert status == "converged", msg
     branch = continue_orbits(disc, u, 2.0, bounds=(0.5, 3.0), direction=-1.0, step=0.05,
                              max_step=0.2, max_steps=300)
@@ -324,7 +328,8 @@ def test_mesh_too_coarse():
                     [0.1, 0.0], rtol=1e-10, atol=1e-12, max_step=0.05)
     settled = orbit_from_trajectory(sol.t, sol.y.T)
     disc = Collocation(problem, "mu", {"mu": 1.0}, intervals=4, degree=2)
-    u, _res, status, msg = correct_orbit(disc, disc.initial_guess(settled.t, settled.x), 1.0)
+    c = correct_orbit(disc, disc.initial_guess(settled.t, settled.x), 1.0)
+    u, status, msg = c.u, c.status, c.message
     assert status == "converged", msg
     assert disc.error_estimate(u, 1.0) > 1e-2
     branch = continue_orbits(disc, u, 1.0, bounds=(0.5, 2.0), step=0.05)
@@ -351,7 +356,8 @@ def test_period_doubling_of_the_rossler_orbit():
     settled = orbit_from_trajectory(sol.t, sol.y.T)
     assert settled.status == "periodic", settled.message
     disc = Collocation(problem, "c", {"c": 2.5}, intervals=40, degree=4)
-    u, _res, status, msg = correct_orbit(disc, disc.initial_guess(settled.t, settled.x), 2.5)
+    c = correct_orbit(disc, disc.initial_guess(settled.t, settled.x), 2.5)
+    u, status, msg = c.u, c.status, c.message
     assert status == "converged", msg
     branch = continue_orbits(disc, u, 2.5, parameter="c", bounds=(2.5, 3.2), step=0.05,
                              max_step=0.1)
@@ -373,3 +379,68 @@ def test_period_doubling_of_the_rossler_orbit():
     assert np.abs(z[:3] - pd.x[0]).max() < 1e-7
     mult = np.linalg.eigvals(z[3:].reshape(3, 3))
     assert np.min(np.abs(mult + 1)) < 1e-6
+
+
+class _Scalar:
+    """A two-unknown 'discretisation' u = (x, T) with r = (g(x), T - 2), for the corrector's
+    edge cases; it records the orbits it accepts."""
+
+    size, n = 2, 1
+
+    def __init__(self, g, dg):
+        self.g, self.dg, self.accepted = g, dg, []
+
+    def residual(self, u, mu):
+        x, T = u
+        return (np.array([self.g(x), T - 2.0]), np.array([[self.dg(x), 0.0], [0.0, 1.0]]),
+                np.zeros(2))
+
+    def accept(self, u, mu):
+        self.accepted.append(np.array(u))
+
+
+def test_correct_orbit_backtracks_and_reports_failures():
+    """Newton on atan(x) = 0 from x = 3 overshoots (the full step lands at -9.5, where
+    |atan| is larger): the corrector halves the step until max |r| decreases, converges
+    quadratically from there and makes the orbit the phase reference (``accept``, once).
+    A non-finite residual is "not-converged", a singular Jacobian "singular" (the step is
+    never taken), and neither is accepted."""
+    d = _Scalar(math.atan, lambda x: 1 / (1 + x * x))
+    c = correct_orbit(d, [3.0, 2.5], 0.0)
+    assert c.converged and abs(c.u[0]) < 1e-10 and c.u[1] == 2.0, c.message
+    assert all(b < a for a, b in zip(c.history, c.history[1:]))
+    assert abs(3.0 - math.atan(3.0) * 10) > 9      # the undamped step overshoots
+    assert len(d.accepted) == 1 and np.array_equal(d.accepted[0], c.u)
+    nan = _Scalar(lambda x: math.nan, lambda x: 1.0)
+    c = correct_orbit(nan, [0.0, 2.0], 0.0)
+    assert c.status == "not-converged" and "non-finite" in c.message and not nan.accepted
+    flat = _Scalar(lambda x: 1.0 + 0 * x, lambda x: 1e-17)   # pivot below 1e-14 of the largest
+    c = correct_orbit(flat, [0.0, 2.0], 0.0)
+    assert c.status == "singular" and c.iterations == 0 and not flat.accepted
+
+
+def test_tangent_reuses_the_correctors_jacobian():
+    """After a converged corrector the tangent at its point uses the Jacobian the corrector
+    evaluated there (no further residual call) and equals, bit for bit, the tangent from a
+    fresh evaluation (the phase reference is the same in between)."""
+    from aeroflutter.solvers.bifurcation.periodic_continuation import _Engine
+    problem = vdp()
+    sol = solve_ivp(lambda t, y: [y[1], (1 - y[0] ** 2) * y[1] - y[0]], (0, 60), [0.1, 0.0],
+                    rtol=1e-10, atol=1e-12, max_step=0.05)
+    settled = orbit_from_trajectory(sol.t, sol.y.T)
+    disc = Collocation(problem, "mu", {"mu": 1.0}, intervals=20, degree=4)
+    eng = _Engine(disc, "mu", (-math.inf, math.inf), 1e-9, 8)
+    y0 = np.concatenate([disc.initial_guess(settled.t, settled.x), [1.0]])
+    row = np.zeros(disc.size + 1)
+    row[-1] = 1.0
+    out, msg = eng.correct(y0, row, 1.0)
+    assert out is not None, msg
+    calls = []
+    residual = disc.residual
+    disc.residual = lambda u, mu: calls.append(mu) or residual(u, mu)
+    t_prev = row.copy()
+    t1 = eng.tangent(out[0], t_prev)
+    assert calls == []
+    eng.jacobian = None
+    t2 = eng.tangent(out[0], t_prev)
+    assert len(calls) == 1 and np.array_equal(t1, t2)

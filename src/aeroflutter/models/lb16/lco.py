@@ -1,9 +1,9 @@
 """Limit cycles of model B (``lb16``) with live or frozen switches.
 
 The generic pieces are :mod:`aeroflutter.solvers.bifurcation.shooting` (event-located switch
-crossings, saltation-corrected monodromy, Newton at fixed mu) and
-:func:`~aeroflutter.solvers.bifurcation.periodic_continuation.continue_orbits` (the shared
-pseudo-arclength engine) on the generic :class:`~aeroflutter.system.System` of the
+crossings, saltation-corrected monodromy) and
+:mod:`~aeroflutter.solvers.bifurcation.periodic_continuation` (``correct_orbit``, Newton at
+fixed mu, and ``continue_orbits``, the shared pseudo-arclength engine) on the generic :class:`~aeroflutter.system.System` of the
 generated model, and for frozen switches :meth:`System.lco` (collocation); this module only
 binds model B's parameters and readings to a ``System``, starts an orbit from the settled
 motion of a free response (:meth:`LB16.simulate`), continues live branches
@@ -25,8 +25,8 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ...system import System
-from ...solvers.bifurcation.shooting import (PeriodicOrbit, ShootingDiscretisation,
-                                             SwitchedField)
+from ...solvers.bifurcation.periodic_continuation import PeriodicOrbit
+from ...solvers.bifurcation.shooting import ShootingDiscretisation, SwitchedField
 from ...solvers.bifurcation.shooting_orbits import (TimeCheck, periodic_orbit, settled_motion,
                                                     time_check)
 from .layout import OPTION_NAMES, OPTION_VALUES, PARAMETER_NAMES, SWITCH, X13
@@ -78,8 +78,8 @@ class LBOrbit:
     status : "converged" (and the check passed where run), "check-failed", or the status of
         the shooting/free response ("not-settled", "grazing", ...).
     message : account.
-    orbit : the shooting :class:`PeriodicOrbit`, or the collocation orbit of the frozen
-        route (both with the profile ``t``, ``x``); None without an orbit.
+    orbit : the :class:`PeriodicOrbit` (shooting, or collocation on the frozen route), with
+        its profile ``t``, ``x``; None without an orbit.
     """
 
     mu: float
@@ -130,15 +130,15 @@ def _mean(t, y) -> float:
 def describe_orbit(o: PeriodicOrbit, system: str, switches: str, check=None) -> LBOrbit:
     """The model-B view of a generic orbit (theta in degrees, time in S)."""
     if o.status != "converged":
-        return LBOrbit(o.mu, system, switches, math.nan, math.nan, o.period, False,
+        return LBOrbit(o.value, system, switches, math.nan, math.nan, o.period, False,
                        o.multipliers, {}, o.residual, None, o.status, o.message, o)
     status, msg = o.status, o.message
     if check is not None and not check.passed:
         status, msg = "check-failed", msg + "; " + check.message
     elif check is not None:
         msg += "; " + check.message
-    return LBOrbit(mu=o.mu, system=system, switches=switches,
-                   amplitude_deg=math.degrees(o.amplitude(X13)),
+    return LBOrbit(mu=o.value, system=system, switches=switches,
+                   amplitude_deg=math.degrees(o.amplitude[X13]),
                    mean_deg=math.degrees(_mean(o.t, o.x[:, X13])), period_S=o.period,
                    stable=o.stable, floquet=o.multipliers,
                    switch_crossings=dict(o.switch_crossings), residual=o.residual,
@@ -449,7 +449,7 @@ def _live_branch(bid, first, model_at, lo, hi, step, max_step, max_steps, system
                  say) -> LCOBranch:
     """Continue the orbit ``first`` both ways (:func:`_continue_live`) and check its
     orbits."""
-    from ...solvers.bifurcation.shooting import SwitchingError, describe
+    from ...solvers.bifurcation.shooting import describe
     o0 = first.orbit
     sys_ = lb16_system(model_at(first.mu), system, "live")
     disc = discretisation(sys_, o0.x0, o0.period)
@@ -470,11 +470,7 @@ def _live_branch(bid, first, model_at, lo, hi, step, max_step, max_steps, system
         if not g.residual <= res_tol:
             rejected.append((g.value, f"residual {g.residual:.3g} above {res_tol:.3g}"))
             continue
-        try:
-            po = describe(disc, g.u, g.value, PARAMETER, g.residual)
-        except SwitchingError as exc:
-            rejected.append((g.value, exc.message))
-            continue
+        po = describe(g)    # the branch's orbit carries its multipliers and profile
         chk = time_check(sys_.with_values(**{PARAMETER: g.value}), po, X13)
         lb = describe_orbit(po, system, "live", chk)
         if lb.status != "converged":
@@ -500,11 +496,10 @@ def _continue_live(disc, u0, mu0, direction, lo, hi, step, max_step, max_steps, 
     grazing point or a kink (where the crossing count changes; the engine ends with
     "grazing" or "step-too-small") by a natural
     step in mu of 0.02, 0.05 then 0.1 along the secant of the last two orbits (from the start
-    alone: in mu only), corrected at fixed mu (:func:`correct`), at most ``max_restarts``
-    times. Returns (the generic orbits in
+    alone: in mu only), corrected at fixed mu (:func:`correct_orbit`, which makes it the
+    phase reference), at most ``max_restarts`` times. Returns (the generic orbits in
     arclength order, the events, the end status)."""
-    from ...solvers.bifurcation.periodic_continuation import continue_orbits
-    from ...solvers.bifurcation.shooting import correct
+    from ...solvers.bifurcation.periodic_continuation import continue_orbits, correct_orbit
     orbits, events = [], []
     u, mu, tangent, left = np.asarray(u0, float), float(mu0), None, int(max_steps)
 
@@ -559,7 +554,7 @@ def _continue_live(disc, u0, mu0, direction, lo, hi, step, max_step, max_steps, 
                 break
             guess = b.u + sec[:-1] * (mu_new - b.value) / sec[-1]
             disc.accept(b.u, b.value)
-            c = correct(disc, guess, mu_new)
+            c = correct_orbit(disc, guess, mu_new, tol=1e-9, max_iter=12)
             if c.converged:
                 got = c
                 break
@@ -570,7 +565,6 @@ def _continue_live(disc, u0, mu0, direction, lo, hi, step, max_step, max_steps, 
         events.append(_event(br.status, b.value, f"{br.message}; stepped over to mu = "
                              f"{got.mu:.6g} (a kink of the branch where a crossing appears "
                              f"or disappears)", "stepped-over"))
-        disc.accept(got.u, got.mu)
         # the next part starts along the step just taken
         u, mu = got.u, got.mu
         tangent = np.concatenate([got.u - b.u, [got.mu - b.value]])

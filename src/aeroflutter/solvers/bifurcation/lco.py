@@ -27,6 +27,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ...results import json_number
+from ..oscillation import section_returns
 from .lyapunov import first_lyapunov
 from .periodic import Collocation, orbit_from_trajectory
 from .periodic_continuation import PeriodicOrbit, continue_orbits, correct_orbit
@@ -272,10 +273,10 @@ def check_orbit(system, orbit: PeriodicOrbit, name: str, state: int, *, periods:
     dev = float(np.abs(y - ref).max() / amp)
     last = traj.t >= (periods - 1) * T
     amp_sim = 0.5 * float(np.ptp(y[last]))
-    level = float(0.5 * (orbit.x[:, state].max() + orbit.x[:, state].min()))
-    up = np.flatnonzero((y[:-1] < level) & (y[1:] >= level))
-    tc = traj.t[up] + (level - y[up]) * (traj.t[up + 1] - traj.t[up]) / (y[up + 1] - y[up])
-    T_sim = float(np.diff(tc).mean()) if tc.size >= 2 else nan
+    # the period from every return to the section at the orbit's own mid-level
+    sec = section_returns(traj.t, traj.x, state,
+                          float(0.5 * (orbit.x[:, state].max() + orbit.x[:, state].min())))
+    T_sim = sec.period
     allow = tol * growth
     errs = (dev, abs(amp_sim - amp) / amp, abs(T_sim - T) / T if math.isfinite(T_sim) else nan)
     ok = all(math.isfinite(e) and e <= allow for e in errs)
@@ -472,13 +473,14 @@ def lco_analysis(system, name: str, lo: float, hi: float, *, points: int = 201,
         problem = fs.hopf_problem.bind(fs._data)
         disc = Collocation(problem, name, {**dict(zip(fs.names, fs._lam())), name: v},
                            intervals=intervals, degree=degree)
-        u, res, status, msg = correct_orbit(disc, disc.initial_guess(so.t, so.x), v)
-        amp_u = 0.5 * float(np.ptp(disc.states(u)[:, i_amp])) if status == "converged" else 0
-        if status != "converged" or abs(amp_u - so.amplitude) > 0.2 * so.amplitude:
+        c = correct_orbit(disc, disc.initial_guess(so.t, so.x), v)
+        u = c.u
+        amp_u = 0.5 * float(np.ptp(disc.states(u)[:, i_amp])) if c.converged else 0
+        if not c.converged or abs(amp_u - so.amplitude) > 0.2 * so.amplitude:
             branches.append(LCOBranch(len(branches) + 1, "simulation", v, label, (), (), (),
                                       (), "not-converged",
                                       f"the settled motion at {name} = {v:.10g} ({so.message}) "
-                                      f"did not converge to an orbit ({msg})", sw, ()))
+                                      f"did not converge to an orbit ({c.message})", sw, ()))
             continue
         on = covered(v, amp_u, disc.period(u))
         if on is not None:
@@ -488,8 +490,7 @@ def lco_analysis(system, name: str, lo: float, hi: float, *, points: int = 201,
         for direction in (1.0, -1.0):
             if parts:   # the first half remeshed: the start again, on the current mesh
                 first = parts[0][0].orbits[0]
-                u, _res, _st, _msg = correct_orbit(disc, disc.initial_guess(first.t, first.x),
-                                                   v)
+                u = correct_orbit(disc, disc.initial_guess(first.t, first.x), v).u
             disc.accept(u, v)
             br = run(fs, disc, u.copy(), v, None, direction, 1e-6 * (1 + abs(eq.x[i_amp])))
             parts.append((br, direction > 0))

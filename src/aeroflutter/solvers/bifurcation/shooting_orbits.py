@@ -8,8 +8,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .shooting import (PeriodicOrbit, ShootingDiscretisation, SwitchedField, SwitchingError,
+from .periodic_continuation import PeriodicOrbit
+from .shooting import (ShootingDiscretisation, SwitchedField, SwitchingError, failed_orbit,
                        orbit)
+from ..oscillation import section_returns
 from ...resultview import result_type
 
 
@@ -44,42 +46,30 @@ class SettledMotion:
 def settled_motion(t, x, state: int, *, cycles: int = 6, tol: float = 1e-3,
                    max_multiple: int = 4) -> SettledMotion:
     """The period of a sampled response from successive upward crossings of the Poincare
-    section x[state] = (max + min)/2 of its last third (linear interpolation of the crossing
-    times and states); the smallest multiple k <= ``max_multiple`` of crossings per period
-    whose ``cycles`` last returns agree to ``tol``."""
+    section x[state] = (max + min)/2 of its last third
+    (:func:`~aeroflutter.solvers.oscillation.section_returns`: linear interpolation of the
+    crossing times and states); the smallest multiple k <= ``max_multiple`` of crossings per
+    period whose ``cycles`` last returns agree to ``tol``."""
     t = np.asarray(t, float)
     x = np.asarray(x, float)
     y = x[:, state]
     tail = y[2 * len(y) // 3:]
-    level = 0.5 * (tail.max() + tail.min())
     if not tail.max() - tail.min() > 1e-4 * (y.max() - y.min()):
         return SettledMotion(x[-1], math.nan, math.inf, np.zeros(0), "no-oscillation",
                              f"the response decays to a fixed point (the range of its last "
                              f"third, {tail.max() - tail.min():.2g}, is below 1e-4 of the "
                              "whole record's)")
-    up = np.flatnonzero((y[:-1] < level) & (y[1:] >= level))
-    w = (level - y[up]) / (y[up + 1] - y[up])
-    tc = t[up] + w * (t[up + 1] - t[up])
-    xc = x[up] + w[:, None] * (x[up + 1] - x[up])
-    best = None
-    for k in range(1, max_multiple + 1):
-        if tc.size < k * cycles + 1:
-            break
-        ret = tc[::-k][:cycles + 1][::-1]
-        d = np.diff(ret)
-        period = float(d.mean())
-        spread = float(np.abs(d - period).max() / period)
-        if best is None or spread < best[2]:
-            best = (k, period, spread, ret)
-        if spread <= tol:
-            return SettledMotion(xc[-1], period, spread, ret, "periodic",
-                                 f"period {period:.8g} from {cycles} returns (one every {k} "
-                                 f"upward crossings), spread {spread:.2g}", k)
-    if best is None:
+    sec = section_returns(t, x, state, 0.5 * (tail.max() + tail.min()), cycles=cycles,
+                          tol=tol, max_multiple=max_multiple)
+    k, period, spread, ret = sec.multiple, sec.period, sec.spread, sec.returns
+    if sec.periodic:
+        return SettledMotion(sec.states[-1], period, spread, ret, "periodic",
+                             f"period {period:.8g} from {cycles} returns (one every {k} "
+                             f"upward crossings), spread {spread:.2g}", k)
+    if sec.status == "too-few":
         return SettledMotion(x[-1], math.nan, math.inf, np.zeros(0), "not-settled",
-                             f"only {up.size} upward crossings of the section")
-    k, period, spread, ret = best
-    return SettledMotion(xc[-1], period, spread, ret, "not-settled",
+                             f"only {sec.times.size} upward crossings of the section")
+    return SettledMotion(sec.states[-1], period, spread, ret, "not-settled",
                          f"no period within {max_multiple} upward crossings: the closest, "
                          f"{period:.8g} (one every {k}), has spread {spread:.2g} > {tol:g} "
                          "(a transient, quasi-periodic or chaotic motion)", k)
@@ -90,19 +80,15 @@ def periodic_orbit(system, x0, period, parameter: str, *, segments: int = 1,
     """The periodic orbit of a :class:`~aeroflutter.system.System` near the guess (``x0``,
     ``period``), with its live switches as events (switches the ``System`` forces stay
     frozen: a smooth orbit), at the system's value of ``parameter``; Newton by
-    :func:`correct`, multipliers from the saltation-corrected monodromy."""
+    :func:`~.shooting.orbit`, multipliers from the saltation-corrected monodromy."""
     mu = system.values[parameter]
     try:
         disc = ShootingDiscretisation(SwitchedField.from_system(system, parameter), x0, mu,
                                       period, segments=segments, samples=samples)
         u = disc.initial_u(x0, period, mu)
     except SwitchingError as exc:
-        n = system.n
-        return PeriodicOrbit(x0=np.asarray(x0, float), period=float(period), mu=float(mu),
-                             parameter=parameter, multipliers=np.zeros(0, complex),
-                             trivial_error=math.inf, stable=False, crossings=(),
-                             switch_crossings={}, residual=math.inf, t=np.zeros(0),
-                             x=np.zeros((0, n)), status=exc.status, message=exc.message)
+        return failed_orbit(np.concatenate([np.asarray(x0, float).ravel(), [float(period)]]),
+                            mu, parameter, system.n, exc.status, exc.message)
     return orbit(disc, u, mu, parameter, tol=tol)
 
 
@@ -168,7 +154,7 @@ def time_check(system, o: PeriodicOrbit, state: int, *, periods: int = 4,
     last = tr.x[-per_period - 1:, state]
     amp = 0.5 * float(last.max() - last.min())
     sm = settled_motion(tr.t, tr.x, state, cycles=periods - 1)
-    amp_o = o.amplitude(state)
+    amp_o = float(o.amplitude[state])
     d_amp = abs(amp - amp_o) / max(abs(amp_o), 1e-300)
     d_per = abs(sm.period - o.period) / o.period if math.isfinite(sm.period) else math.inf
     passed = bool(d_amp <= tol and d_per <= tol)
