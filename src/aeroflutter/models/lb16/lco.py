@@ -24,6 +24,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from ...jsonout import to_json_value
 from ...system import System
 from ...solvers.bifurcation.periodic_continuation import PeriodicOrbit
 from ...solvers.bifurcation.shooting import ShootingDiscretisation, SwitchedField
@@ -102,7 +103,7 @@ class LBOrbit:
         return {"branch": branch, "mu": self.mu, "system": self.system,
                 "switches": self.switches, "amplitude_deg": self.amplitude_deg,
                 "mean_deg": self.mean_deg, "period_S": self.period_S, "stable": self.stable,
-                "floquet": [[float(z.real), float(z.imag)] for z in self.floquet],
+                "floquet": to_json_value(list(self.floquet)),
                 "switch_crossings": dict(self.switch_crossings), "residual": self.residual,
                 "check": _check_dict(self.check),
                 "status": self.status, "message": self.message}

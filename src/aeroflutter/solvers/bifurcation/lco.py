@@ -26,6 +26,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from ...errors import backticked
+from ...jsonout import to_json_value
 from ...results import json_number
 from ..oscillation import section_returns
 from .lyapunov import first_lyapunov
@@ -157,8 +159,7 @@ class LCOAnalysis:
                    "amplitude": json_number(o.amplitude[i]), "amplitude_state": name,
                    "mean": json_number(o.mean[i]), "period": json_number(o.period),
                    "stable": o.stable,
-                   "floquet": [{"re": json_number(z.real), "im": json_number(z.imag)}
-                               for z in o.multipliers],
+                   "floquet": to_json_value(list(o.multipliers), complex_as="dict"),
                    "trivial_error": json_number(o.trivial_error),
                    "residual": json_number(o.residual),
                    "error_estimate": json_number(o.error_estimate),
@@ -192,8 +193,7 @@ def amplitude_state(system, state: str | None = None) -> int:
     names = system.state_names
     if state is not None:
         if state not in names:
-            raise ValueError(f"unknown state `{state}`; states: "
-                             + ", ".join(f"`{n}`" for n in names))
+            raise ValueError(f"unknown state `{state}`; states: {backticked(names)}")
         return names.index(state)
     units = [row[1] for row in system.states]
     return units.index("rad") if "rad" in units else 0

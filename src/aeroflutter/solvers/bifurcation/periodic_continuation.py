@@ -48,6 +48,7 @@ import scipy.linalg as sla
 import scipy.sparse as sps
 import scipy.sparse.linalg as spla
 
+from ...jsonout import to_json_value
 from ...results import json_number
 from ...errors import ComputationError
 from .periodic import PeriodicDiscretisation
@@ -141,8 +142,7 @@ class PeriodicOrbit:
                 "stable": self.stable,
                 "amplitudes": {k: json_number(v) for k, v in zip(names, self.amplitude)},
                 "means": {k: json_number(v) for k, v in zip(names, self.mean)},
-                "floquet": [{"re": json_number(z.real), "im": json_number(z.imag)}
-                            for z in self.multipliers],
+                "floquet": to_json_value(list(self.multipliers), complex_as="dict"),
                 "trivial_error": json_number(self.trivial_error),
                 "residual": json_number(self.residual),
                 "error_estimate": json_number(self.error_estimate)}
