@@ -35,6 +35,7 @@ import shutil
 import subprocess
 import sys
 import tempfile
+import weakref
 from pathlib import Path
 
 import casadi as ca
@@ -58,6 +59,7 @@ _EXTERNAL_MARK = "/* External functions */"
 _LOADED: dict = {}          # cache key -> loaded ca.external (one load per process)
 _NOTICED: set = set()       # causes already announced on stderr
 _COMPILER: dict = {}        # $CC value -> (argv, identity) or None
+_DIGESTS = weakref.WeakKeyDictionary()  # function -> digest of its C source (None: external)
 
 
 class KernelError(RuntimeError):
@@ -118,43 +120,69 @@ def is_compiled(fun: ca.Function) -> bool:
 
 def kernel_function(fun: ca.Function, kernel=None) -> ca.Function:
     """``fun`` on the chosen path: itself (``vm``) or its compiled kernel (``compiled``, or
-    ``auto`` where it can be had: else the virtual machine, with a notice)."""
+    ``auto`` where it can be had: else the virtual machine, with a notice).
+
+    The C code of ``fun`` is generated and hashed once per function object (a second call
+    with the same object looks its kernel up without generating it again)."""
     kernel = check_kernel(kernel)
     if kernel == "vm" or is_compiled(fun):
         return fun
+    if compiler() is not None:
+        try:
+            digest = _source_digest(fun)
+        except RuntimeError as exc:
+            return _fallback(kernel, fun, f"codegen-{fun.name()}",
+                             f"no C code for `{fun.name()}` "
+                             f"({str(exc).strip().splitlines()[-1][:120]})",
+                             "it runs on CasADi's virtual machine")
+        if digest is None:
+            return fun          # it calls compiled kernels already (e.g. the map of one)
+    else:
+        digest = ""
+    return compiled_library(fun.name(), digest, lambda: _source(fun),
+                            lambda so: _load(fun, so), kernel, fun,
+                            "CasADi functions that fail to compile run on its virtual machine")
 
-    def fallback(cause, why, then):
-        if kernel == "compiled":
-            raise KernelError(f"kernel=compiled: {why} (kernel=auto falls back to CasADi's "
-                              f"virtual machine)")
-        notice(cause, f"{why}: {then}")
-        return fun
 
+def compiled_library(name: str, digest: str, source, load, kernel: str, fallback,
+                     then: str):
+    """What ``load(path)`` makes of the shared library built from C source ``source()``
+    (digest ``digest``: its SHA-256, the cache key with the CasADi version, the compiler
+    and :data:`CFLAGS`), from this process's loaded libraries, the cache or a fresh build.
+
+    ``load`` returns None when the library is not what it should be (the entry is then
+    rebuilt). Where the library cannot be had (no compiler, a failed build), ``kernel="auto"``
+    gives ``fallback`` after a one-line notice (ending with ``then``: what runs instead) and
+    ``kernel="compiled"`` raises :class:`KernelError`. Every compiled artefact of the
+    package (each CasADi kernel, the Newton driver of :mod:`aeroflutter.newton_driver`)
+    goes through here: one cache, one lock, one digest check.
+    """
     cc = compiler()
     if cc is None:
         cc_name = os.environ.get("CC") or "cc"
-        return fallback("no-compiler", f"no C compiler (`{cc_name}`) found",
-                        "CasADi functions run on its virtual machine (kernel=vm); install gcc "
-                        "for compiled kernels")
-    try:
-        source = _source(fun)
-    except RuntimeError as exc:
-        return fallback(f"codegen-{fun.name()}", f"no C code for `{fun.name()}` "
-                        f"({str(exc).strip().splitlines()[-1][:120]})",
-                        "it runs on CasADi's virtual machine")
-    if _EXTERNAL_MARK in source:
-        return fun          # it calls compiled kernels already (e.g. the map of one)
-    key = hashlib.sha256("\0".join((source, ca.__version__, cc[1], " ".join(CFLAGS)))
+        return _fallback(kernel, fallback, "no-compiler", f"no C compiler (`{cc_name}`) found",
+                         "CasADi functions run on its virtual machine (kernel=vm); install "
+                         "gcc for compiled kernels")
+    key = hashlib.sha256("\0".join((digest, ca.__version__, cc[1], " ".join(CFLAGS)))
                          .encode()).hexdigest()[:32]
     if key in _LOADED:
         return _LOADED[key]
     try:
-        out = _load_or_build(fun, source, key, cc[0])
+        out = _load_or_build(name, source, load, key, cc[0])
     except _BuildError as exc:
-        return fallback("compile-failed", f"compiling `{fun.name()}` failed ({exc})",
-                        "CasADi functions that fail to compile run on its virtual machine")
+        return _fallback(kernel, fallback, f"compile-failed-{then}",
+                         f"compiling `{name}` failed ({exc})", then)
     _LOADED[key] = out
     return out
+
+
+def _fallback(kernel, value, cause, why, then):
+    """``value`` after a notice (``auto``), or KernelError (``compiled``)."""
+    if kernel == "compiled":
+        raise KernelError(f"kernel=compiled: {why} (kernel=auto falls back to CasADi's "
+                          f"virtual machine)")
+    notice(cause, f"{why}: {then}")
+    return value
 
 
 class _BuildError(RuntimeError):
@@ -165,6 +193,25 @@ def _source(fun: ca.Function) -> str:
     gen = ca.CodeGenerator(f"{fun.name()}.c", {"with_header": False})
     gen.add(fun)
     return gen.dump()
+
+
+def _source_digest(fun: ca.Function):
+    """SHA-256 of ``fun``'s C source (None when it calls compiled kernels already), computed
+    once per function object; RuntimeError when CasADi cannot generate C for it."""
+    try:
+        return _DIGESTS[fun]
+    except KeyError:
+        pass
+    except TypeError:           # not weakly referenceable: no memo
+        return _digest_of(_source(fun))
+    source = _source(fun)
+    digest = None if _EXTERNAL_MARK in source else _digest_of(source)
+    _DIGESTS[fun] = digest
+    return digest
+
+
+def _digest_of(text: str) -> str:
+    return hashlib.sha256(text.encode()).hexdigest()
 
 
 def _digest(path: Path) -> str:
@@ -190,16 +237,16 @@ def _load(fun: ca.Function, so: Path):
     return ext if same else None
 
 
-def _load_or_build(fun: ca.Function, source: str, key: str, cc: list) -> ca.Function:
+def _load_or_build(name: str, source, load, key: str, cc: list):
     root = cache_dir()
     try:
         root.mkdir(parents=True, exist_ok=True)
     except OSError as exc:
         raise _BuildError(f"cannot create the cache {root}: {exc.strerror}") from None
-    stem = f"{fun.name()}-{key}"
+    stem = f"{name}-{key}"
     so, meta, lock = root / f"{stem}.so", root / f"{stem}.sha256", root / f"{stem}.lock"
     if _valid(so, meta):
-        ext = _load(fun, so)
+        ext = load(so)
         if ext is not None:
             return ext
     with open(lock, "a") as fh:
@@ -207,7 +254,7 @@ def _load_or_build(fun: ca.Function, source: str, key: str, cc: list) -> ca.Func
         try:
             if so.exists() or meta.exists():
                 if _valid(so, meta):        # built by another process meanwhile
-                    ext = _load(fun, so)
+                    ext = load(so)
                     if ext is not None:
                         return ext
                 notice(f"corrupt-{stem}", f"corrupt kernel cache entry {so.name} removed "
@@ -216,8 +263,8 @@ def _load_or_build(fun: ca.Function, source: str, key: str, cc: list) -> ca.Func
                     p.unlink(missing_ok=True)
             notice("compiling", f"compiling CasADi kernels with {Path(cc[0]).name} (first use; "
                                 f"cached in {root})")
-            _build(source, so, meta, cc, root)
-            ext = _load(fun, so)
+            _build(source(), so, meta, cc, root)
+            ext = load(so)
             if ext is None:
                 raise _BuildError(f"the library {so.name} just built does not load")
             return ext

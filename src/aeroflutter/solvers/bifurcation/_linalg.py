@@ -52,6 +52,16 @@ def _lu_solve(J: np.ndarray, r: np.ndarray):
 _getrf, _getrs = sla.lapack.dgetrf, sla.lapack.dgetrs
 
 
+def _pivot_ratio(J: np.ndarray) -> float:
+    """The pivot ratio of :func:`_lu_solve`'s LU of J alone (0 when a pivot is exactly zero):
+    J is treated as singular unless it is above ``_RCOND_MIN`` (NaN included)."""
+    lu, _piv, info = _getrf(J)
+    if info > 0:
+        return 0.0
+    u = np.abs(np.diagonal(lu))
+    return float(u.min() / u.max()) if u.max() > 0 else 0.0
+
+
 #: LU pivot ratio of B above which the pencil (A, B) is solved as the standard problem B^-1 A
 _B_RATIO_MIN = 1e-8
 

@@ -23,8 +23,11 @@ from typing import Mapping
 
 import numpy as np
 
-from ._linalg import EPS, _IMAG_TOL, _canonical, _lu_solve, _null_vector, _pencil_eig
+from ._linalg import (EPS, _IMAG_TOL, _RCOND_MIN, _canonical, _lu_solve, _null_vector,
+                      _pencil_eig, _pivot_ratio)
 from .problem import HopfProblem, _ticks
+from ...newton_driver import (CONVERGED, DIVERGED, MAX_ITER, NONFINITE_START, NONFINITE_STEP,
+                              SINGULAR, STAGNATED)
 from ...resultview import result_type
 
 
@@ -92,48 +95,76 @@ class HopfPoint:
 # ---------------------------------------------------------------------------------------------
 # Newton
 # ---------------------------------------------------------------------------------------------
-def _newton(resjac, y0, tol, max_iter, diverge=1e6):
+#: step halvings tried when a Newton step gives non-finite values
+_HALVINGS = 12
+#: divergence: a residual above this times max(first residual, tol)
+_DIVERGE = 1e6
+#: stagnation: a step of at most this times (1 + |y|) that leaves |r| > tol
+_STAGNATION = 4 * EPS
+
+
+def _newton(resjac, y0, tol, max_iter, diverge=_DIVERGE):
     """Newton's method with exact Jacobian; halves a step only when it gives non-finite values.
 
     Returns (y, history, iterations, status, message, J at y).
     """
+    y, hist, it, code, ratio, J = _newton_loop(resjac, y0, tol, max_iter, diverge)
+    return (y, hist, it, *_outcome(code, hist, it, tol, max_iter, ratio), J)
+
+
+def _newton_loop(resjac, y0, tol, max_iter, diverge):
+    """The iteration of :func:`_newton`: (y, history, iterations, exit code, LU pivot ratio,
+    J at y), the exit codes of :mod:`aeroflutter.newton_driver`, whose compiled driver runs
+    the same tests in the same order."""
     y = np.array(y0, dtype=float)
     r, J = resjac(y)
     if not np.all(np.isfinite(r)):
-        return y, (float("inf"),), 0, "not-converged", "non-finite residual at the initial guess", J
+        return y, (float("inf"),), 0, NONFINITE_START, float("nan"), J
     res = float(np.linalg.norm(r))
     hist = [res]
     for it in range(max_iter + 1):
         if res <= tol:
-            return y, tuple(hist), it, "converged", \
-                f"converged in {it} iterations, residual {res:.3g} <= tol {tol:.3g}", J
+            return y, tuple(hist), it, CONVERGED, float("nan"), J
         if it == max_iter:
             break
         dy, rcond = _lu_solve(J, -r)
         if dy is None:
-            return y, tuple(hist), it, "singular", \
-                f"augmented Jacobian singular at iteration {it} (LU pivot ratio {rcond:.2g})", J
+            return y, tuple(hist), it, SINGULAR, rcond, J
         step = 1.0
-        for _ in range(12):
+        for _ in range(_HALVINGS):
             y_try = y + step * dy
             r_try, J_try = resjac(y_try)
             if np.all(np.isfinite(r_try)) and np.all(np.isfinite(J_try)):
                 break
             step *= 0.5
         else:
-            return y, tuple(hist), it, "not-converged", \
-                f"non-finite residual along the Newton step at iteration {it}", J
+            return y, tuple(hist), it, NONFINITE_STEP, float("nan"), J
         y, r, J = y_try, r_try, J_try
         res = float(np.linalg.norm(r))
         hist.append(res)
         if res > diverge * max(hist[0], tol):
-            return y, tuple(hist), it + 1, "not-converged", \
-                f"Newton diverged (residual {res:.3g} at iteration {it + 1})", J
-        if np.linalg.norm(step * dy) <= 4 * EPS * (1 + np.linalg.norm(y)) and res > tol:
-            return y, tuple(hist), it + 1, "not-converged", \
-                f"Newton stagnated at residual {res:.3g} > tol {tol:.3g} (round-off floor?)", J
-    return y, tuple(hist), max_iter, "not-converged", \
-        f"no convergence in {max_iter} iterations (residual {res:.3g} > tol {tol:.3g})", J
+            return y, tuple(hist), it + 1, DIVERGED, float("nan"), J
+        if np.linalg.norm(step * dy) <= _STAGNATION * (1 + np.linalg.norm(y)) and res > tol:
+            return y, tuple(hist), it + 1, STAGNATED, float("nan"), J
+    return y, tuple(hist), max_iter, MAX_ITER, float("nan"), J
+
+
+def _outcome(code, hist, it, tol, max_iter, ratio):
+    """(status, message) of a Newton loop that stopped with exit ``code`` after ``it``
+    iterations with residual history ``hist`` (the Python loop and the compiled driver)."""
+    res = hist[-1]
+    if code == CONVERGED:
+        return "converged", f"converged in {it} iterations, residual {res:.3g} <= tol {tol:.3g}"
+    if code == SINGULAR:
+        return "singular", (f"augmented Jacobian singular at iteration {it} (LU pivot ratio "
+                            f"{ratio:.2g})")
+    return "not-converged", {
+        NONFINITE_START: "non-finite residual at the initial guess",
+        NONFINITE_STEP: f"non-finite residual along the Newton step at iteration {it}",
+        DIVERGED: f"Newton diverged (residual {res:.3g} at iteration {it})",
+        STAGNATED: f"Newton stagnated at residual {res:.3g} > tol {tol:.3g} (round-off floor?)",
+        MAX_ITER: f"no convergence in {max_iter} iterations (residual {res:.3g} > tol {tol:.3g})",
+    }[code]
 
 
 def _split(problem, y):
@@ -202,7 +233,7 @@ def _make_point(problem, y, p_fixed, free, free_idx, hist, iters, status, messag
             eigs = problem._finite_eigenvalues(A, B)
         if rates:
             rate = _crossing_rate(problem, x, p, v, omega, free, A, B)
-    return HopfPoint(parameters=dict(zip(problem.names, (float(t) for t in p))), free=tuple(free),
+    return HopfPoint(parameters=dict(zip(problem.names, p.tolist())), free=tuple(free),
                      omega=omega, eigenvector=_canonical(v), x=np.array(x, dtype=float),
                      residual=float(hist[-1]), residual_history=tuple(hist), iterations=iters,
                      status=status, message=message, eigenvalues=eigs, crossing_rate=rate)
@@ -252,7 +283,7 @@ def locate_hopf(problem: HopfProblem, x0, lam_values: Mapping, free: str, omega0
 
     if v0 is not None:
         v = np.asarray(v0, dtype=complex).ravel()
-        if v.shape != (n,) or not np.all(np.isfinite(v)) or np.linalg.norm(v) == 0:
+        if v.shape != (n,) or not np.isfinite(v).all() or np.linalg.norm(v) == 0:
             raise ValueError(f"`v0` must be a finite nonzero vector of {n} entries")
         if omega0 is None:
             _F, A, B = problem.linearisation(x0, p)
@@ -276,11 +307,20 @@ def locate_hopf(problem: HopfProblem, x0, lam_values: Mapping, free: str, omega0
     v = v / np.linalg.norm(v)
     c = np.concatenate([v.real, v.imag])  # c^H v = 1 for c = v, |v| = 1
     y0 = np.concatenate([x0, v.real, v.imag, [omega0], [p[free_idx[0]]]])
-    resjac = problem._aug(free_idx)
-    y, hist, it, status, msg, J = _newton(lambda yy: resjac(yy, p, c), y0, tol, int(max_iter))
+    max_iter = int(max_iter)
+    driver = problem._aug_newton(free_idx)
+    if driver is not None:      # the whole loop in one compiled call
+        y, hist, it, code, rcond = driver(y0, np.concatenate([p, c]), tol, max_iter, _DIVERGE,
+                                          _STAGNATION, _RCOND_MIN, _HALVINGS)
+    else:
+        resjac = problem._aug(free_idx)
+        y, hist, it, code, rcond, J = _newton_loop(lambda yy: resjac(yy, p, c), y0, tol,
+                                                   max_iter, _DIVERGE)
+        if code == CONVERGED:
+            rcond = _pivot_ratio(J)
+    status, msg = _outcome(code, hist, it, tol, max_iter, rcond)
     if status == "converged":
-        _d, rcond = _lu_solve(J, np.zeros(J.shape[0]))
-        if _d is None:
+        if not (rcond > _RCOND_MIN):    # the test of _lu_solve, on J at the solution
             status = "singular"
             msg = (f"the residual vanishes but the augmented Jacobian is singular (LU pivot "
                    f"ratio {rcond:.2g}): the Hopf point is not isolated in `{free}` (a free "

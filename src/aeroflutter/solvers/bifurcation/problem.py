@@ -26,7 +26,8 @@ import casadi as ca
 import numpy as np
 
 from ...casadi_buffers import BufferedFunction
-from ...kernels import check_kernel, kernel_function
+from ...kernels import check_kernel, is_compiled, kernel_function
+from ...newton_driver import newton_driver
 from ._linalg import _pencil_eig
 
 
@@ -275,16 +276,21 @@ class HopfProblem:
         ``names`` order from a complete {name: value} mapping, then the k data values."""
         if not isinstance(values, Mapping):
             raise ValueError("parameter values must be a mapping {name: value}")
-        unknown = [k for k in values if k not in self._index]
-        if unknown:
-            raise ValueError(f"unknown parameter(s) {_ticks(unknown)}; "
-                             f"the problem has {_ticks(self.names)}")
-        missing = [k for k in self.names if k not in values]
-        if missing:
+        try:
+            # as many keys as names and every name found: no other key
+            p = np.array([float(values[k]) for k in self.names]) \
+                if len(values) == len(self.names) else None
+        except KeyError:
+            p = None
+        if p is None:
+            unknown = [k for k in values if k not in self._index]
+            if unknown:
+                raise ValueError(f"unknown parameter(s) {_ticks(unknown)}; "
+                                 f"the problem has {_ticks(self.names)}")
+            missing = [k for k in self.names if k not in values]
             raise ValueError(f"missing value(s) for {_ticks(missing)} (no defaults)")
-        p = np.array([float(values[k]) for k in self.names])
-        bad = [k for k, v in zip(self.names, p) if not np.isfinite(v)]
-        if bad:
+        if not np.isfinite(p).all():
+            bad = [k for k, v in zip(self.names, p) if not np.isfinite(v)]
             raise ValueError(f"parameter(s) {_ticks(bad)} must be finite")
         return np.concatenate([p, self._data_values]) if self._data_values.size else p
 
@@ -298,7 +304,7 @@ class HopfProblem:
         x0 = np.asarray(x0, dtype=float).ravel()
         if x0.shape != (self.n,):
             raise ValueError(f"`{label}` must have {self.n} entries, got {x0.size}")
-        if not np.all(np.isfinite(x0)):
+        if not np.isfinite(x0).all():
             raise ValueError(f"`{label}` must be finite")
         return x0
 
@@ -342,6 +348,17 @@ class HopfProblem:
             f"{self.name}_aug_r", [y, pf, c], [R], ["y", "p", "c"], ["r"]), self.kernel))
         self._aug_cache[free_idx] = resjac
         return resjac
+
+    def _aug_newton(self, free_idx: tuple):
+        """The compiled Newton driver of :meth:`_aug` (:mod:`aeroflutter.newton_driver`), or
+        None where :meth:`_aug` runs on CasADi's virtual machine or (``kernel="auto"``, after
+        a notice) the driver cannot be built; built on first use, shared with :meth:`bind`."""
+        key = (free_idx, "newton")
+        if key not in self._aug_cache:
+            resjac = self._aug(free_idx)
+            self._aug_cache[key] = (newton_driver(resjac.source, self.kernel)
+                                    if is_compiled(resjac.fun) else None)
+        return self._aug_cache[key]
 
     def _aug_map(self, free_idx: tuple, k: int) -> BufferedFunction:
         """:meth:`_aug` mapped over k columns of (y, p, c): one CasADi call evaluates the

@@ -1,0 +1,166 @@
+"""Newton's method in one compiled call: a C driver around a compiled CasADi function.
+
+``newton_driver(fun, kernel)`` compiles, in one translation unit, CasADi's generated C of
+``fun`` (inputs ``y`` and data inputs, outputs the residual ``r(y, data)`` and its dense
+Jacobian ``J = dr/dy``, the augmented Hopf system of :meth:`HopfProblem._aug
+<aeroflutter.solvers.bifurcation.problem.HopfProblem._aug>`) and the hand-written driver
+``newton_driver.c``: a dense LU with partial pivoting (LAPACK's ``dgetf2`` algorithm: the
+first entry of largest modulus in the column as the pivot), forward and back substitution, and
+the Newton loop of :func:`~aeroflutter.solvers.bifurcation.location._newton`, test for test:
+convergence |r| <= tol, the iteration limit, the LU pivot-ratio singularity test, halving a step
+only when it gives non-finite values, divergence, stagnation. It returns the residual-norm
+history, the iterations, an exit code (:data:`EXIT_CODES`) and the pivot ratio; the status and
+the message are decided in Python from those, by the same code as the Python loop
+(``location._outcome``). One Newton solve is then one call, with no Python per iteration and
+no LAPACK call (no LAPACK library is there to link against, and CasADi's own generated linear
+solvers are several times slower on these matrices: docs/performance.md).
+
+The library goes through the kernel cache of :mod:`aeroflutter.kernels`
+(:func:`~aeroflutter.kernels.compiled_library`: same key, lock, atomic replacement, digest and
+fallback), and is loaded with ctypes. Where it cannot be built, ``kernel="auto"`` gives None
+after a one-line notice (the caller runs Newton in Python around the compiled kernel) and
+``kernel="compiled"`` raises :class:`~aeroflutter.kernels.KernelError`.
+
+The results agree with the Python loop to rounding: the residual and Jacobian are the same
+compiled code, and only the LU (unblocked here, LAPACK's blocked one there) and the norms'
+summation order round differently.
+"""
+from __future__ import annotations
+
+import ctypes
+import hashlib
+from pathlib import Path
+
+import casadi as ca
+import numpy as np
+
+from . import kernels
+
+#: exit codes of a Newton loop, the compiled one here and the Python one of
+#: ``location._newton`` (written into the C source's configuration block)
+CONVERGED, MAX_ITER, SINGULAR, NONFINITE_START, NONFINITE_STEP, DIVERGED, STAGNATED = range(7)
+#: exit codes of the compiled driver only (no result: an error is raised)
+NO_MEMORY, EVAL_FAILED = 7, 8
+EXIT_CODES = {"CONVERGED": CONVERGED, "MAX_ITER": MAX_ITER, "SINGULAR": SINGULAR,
+              "NONFINITE_START": NONFINITE_START, "NONFINITE_STEP": NONFINITE_STEP,
+              "DIVERGED": DIVERGED, "STAGNATED": STAGNATED, "NO_MEMORY": NO_MEMORY,
+              "EVAL_FAILED": EVAL_FAILED}
+
+_DRIVER_C = Path(__file__).with_name("newton_driver.c")
+_D, _I = ctypes.c_double, ctypes.c_int
+_P = ctypes.c_void_p
+
+
+class NewtonDriver:
+    """The compiled Newton loop of one CasADi function (built by :func:`newton_driver`).
+
+    ``driver(y0, data, tol, max_iter, diverge, stagnation, rcond_min, halvings)`` with
+    ``data`` the data inputs of the function concatenated (in input order) returns
+    (y, history, iterations, exit code, pivot ratio): the last accepted iterate, the
+    residual 2-norm of every iterate (initial guess first), the iterations taken, the
+    :data:`EXIT_CODES` value and the LU pivot ratio (of the singular Jacobian for
+    ``SINGULAR``, of the Jacobian at the solution for ``CONVERGED``, else NaN).
+    """
+
+    def __init__(self, lib: ctypes.CDLL, fun: ca.Function):
+        self.lib = lib
+        self.name = fun.name()
+        self.n = fun.nnz_in(0)
+        self.data_size = sum(fun.nnz_in(i) for i in range(1, fun.n_in()))
+        self._newton = lib.aeroflutter_newton
+        self._newton.restype = _I
+        self._newton.argtypes = [_P, _P, _P, _D, _I, _D, _D, _D, _I]
+        self._lu = lib.aeroflutter_lu_solve
+        self._lu.restype = _I
+        self._lu.argtypes = [_I, _P, _P, _D, _P]
+
+    def __call__(self, y0, data, tol: float, max_iter: int, diverge: float, stagnation: float,
+                 rcond_min: float, halvings: int):
+        n, d, k = self.n, self.data_size, int(max_iter)
+        buf = np.empty(n + d + k + 3)       # y | data | history, iterations, ratio
+        buf[:n] = y0
+        buf[n:n + d] = data
+        base = buf.ctypes.data
+        code = self._newton(base, base + 8 * n, base + 8 * (n + d), tol, k, diverge,
+                            stagnation, rcond_min, halvings)
+        if code >= NO_MEMORY:
+            what = "out of memory" if code == NO_MEMORY else "the CasADi function failed"
+            raise RuntimeError(f"the compiled Newton driver of `{self.name}` stopped: {what}")
+        out = buf[n + d:]
+        it = int(out[k + 1])
+        hist = tuple(out[:it + 1].tolist()) if code != NONFINITE_START else (float("inf"),)
+        return buf[:n].copy(), hist, it, code, float(out[k + 2])
+
+    def lu_solve(self, A, b, rcond_min: float):
+        """Solve A x = b with the driver's LU: (x or None when singular, pivot ratio); the
+        singularity test is that of :func:`~aeroflutter.solvers.bifurcation._linalg._lu_solve`
+        (pivot ratio not above ``rcond_min``, or a non-finite x)."""
+        A = np.array(A, dtype=float, order="F")
+        x = np.array(b, dtype=float).ravel()
+        n = x.size
+        if A.shape != (n, n):
+            raise ValueError(f"`A` must be ({n}, {n}), got {A.shape}")
+        ratio = np.zeros(1)
+        code = self._lu(n, A.ctypes.data, x.ctypes.data, rcond_min, ratio.ctypes.data)
+        if code == NO_MEMORY:
+            raise MemoryError("the compiled LU ran out of memory")
+        return (None if code == SINGULAR else x), float(ratio[0])
+
+
+def driver_source(fun: ca.Function) -> str:
+    """The C source of ``fun``'s driver: CasADi's code of ``fun``, the configuration block,
+    ``newton_driver.c``. RuntimeError when ``fun`` cannot be driven (CasADi cannot generate C
+    for it, it calls other compiled code, or its signature is not (y, data...) -> (r, J))."""
+    n = fun.nnz_in(0)
+    if not (fun.n_out() == 2 and fun.n_in() >= 1 and fun.nnz_out(0) == n
+            and fun.sparsity_out(1).is_dense() and fun.size_out(1) == (n, n)
+            and all(fun.sparsity_in(i).is_dense() for i in range(fun.n_in()))):
+        raise RuntimeError(f"`{fun.name()}` is not (y, data...) -> (r, dense dr/dy)")
+    source = kernels._source(fun)
+    if kernels._EXTERNAL_MARK in source:
+        raise RuntimeError(f"`{fun.name()}` calls compiled kernels")
+    sizes = [fun.nnz_in(i) for i in range(1, fun.n_in())]
+    offsets = [0, *np.cumsum([0, *sizes[:-1]]).tolist()] if sizes else [0]
+    config = [
+        "/* aeroflutter.newton_driver: configuration of the driver below */",
+        f"#define AF_FUN {fun.name()}",
+        f"#define AF_N {n}",
+        f"#define AF_N_IN {fun.n_in()}",
+        f"static const long af_in_offset[{len(offsets)}] = "
+        f"{{{', '.join(str(int(o)) for o in offsets)}}};",
+        f"#define AF_SZ_ARG {fun.sz_arg()}",
+        f"#define AF_SZ_RES {fun.sz_res()}",
+        f"#define AF_SZ_IW {fun.sz_iw()}",
+        f"#define AF_SZ_W {fun.sz_w()}",
+        *(f"#define AF_{name} {code}" for name, code in EXIT_CODES.items()),
+    ]
+    return "\n".join([source, *config, _DRIVER_C.read_text()])
+
+
+def newton_driver(fun: ca.Function, kernel=None) -> NewtonDriver | None:
+    """The compiled Newton driver of ``fun`` (see the module docstring), or None on the
+    ``vm`` path and, after a one-line notice, where ``kernel="auto"`` cannot have it;
+    ``kernel="compiled"``: the driver or :class:`~aeroflutter.kernels.KernelError`."""
+    kernel = kernels.check_kernel(kernel)
+    if kernel == "vm":
+        return None
+    then = "Newton's method runs in Python around the compiled kernel"
+    name = f"{fun.name()}_newton"
+    try:
+        source = driver_source(fun)
+    except RuntimeError as exc:
+        return kernels._fallback(kernel, None, f"codegen-{name}", f"no Newton driver for "
+                                 f"`{fun.name()}` ({str(exc).strip().splitlines()[-1][:120]})",
+                                 then)
+    digest = hashlib.sha256(source.encode()).hexdigest()
+
+    def load(so: Path):
+        try:
+            lib = ctypes.CDLL(str(so))
+            size = lib.aeroflutter_newton_size
+        except (OSError, AttributeError):
+            return None
+        size.restype = _I
+        return NewtonDriver(lib, fun) if size() == fun.nnz_in(0) else None
+
+    return kernels.compiled_library(name, digest, lambda: source, load, kernel, None, then)
