@@ -108,6 +108,30 @@ def test_compiled_equals_vm_and_is_cached(cache, monkeypatch):
 
 
 @needs_cc
+def test_a_second_call_does_not_generate_the_c_code_again(cache, monkeypatch):
+    """The C source of a function is generated and hashed once per function object: a
+    second call (e.g. every ``ThreeDof.state_matrices``) only looks the kernel up."""
+    calls = []
+    source = kernels._source
+    monkeypatch.setattr(kernels, "_source", lambda fun: calls.append(fun.name()) or source(fun))
+    f = _toy()
+    g = kernels.kernel_function(f, "compiled")
+    assert kernels.is_compiled(g) and calls == ["toy_fJ"]
+    assert kernels.kernel_function(f, "compiled") is g
+    assert kernels.kernel_function(f, "auto") is g
+    assert calls == ["toy_fJ"]
+    # another object with the same source: generated once more, the same loaded kernel
+    assert kernels.kernel_function(_toy(), "compiled") is g and len(calls) == 2
+    # the model whose sweeps call it at every use
+    from aeroflutter.models.threedof.model import ThreeDof, ThreeDofParameters
+    m = ThreeDof(ThreeDofParameters.seed_baseline(), kernel="compiled")
+    m.state_matrices([10.0, 20.0])
+    before = len(calls)
+    A = m.state_matrices([10.0, 20.0])
+    assert len(calls) == before and np.isfinite(A).all()
+
+
+@needs_cc
 @pytest.mark.parametrize("damage", ["truncate", "garbage", "digest"])
 def test_corrupt_entry_is_removed_and_rebuilt(cache, monkeypatch, capsys, damage):
     # the entry is built by another process: this one must not have the library mapped
