@@ -15,6 +15,10 @@ generation (``ca.CodeGenerator``) by the system C compiler, ``$CC`` or ``cc``, w
 
 ``kernel=None`` reads the environment variable ``AEROFLUTTER_KERNEL`` (default ``auto``).
 
+A function's C code is generated and hashed once per function object; a second call looks the
+loaded kernel up by that digest. :func:`compiled_library` is the same machinery for any C
+source: the compiled Newton driver (:mod:`aeroflutter.newton_driver`) goes through it too.
+
 The cache lives in ``$AEROFLUTTER_CACHE`` or ``$XDG_CACHE_HOME/aeroflutter/kernels`` (else
 ``~/.cache/aeroflutter/kernels``), outside the repository. An entry is keyed by the SHA-256 of
 the generated C source, the CasADi version, the compiler's identity (``cc --version``) and the
