@@ -342,6 +342,11 @@ def test_driver_library_goes_through_the_kernel_cache(cache, capsys):
     d = pr._aug_newton((pr.index("b"),))
     libs = list(cache.glob("cn_bruss_aug_newton-*.so"))
     assert len(libs) == 1 and kernels._valid(libs[0], libs[0].with_suffix(".sha256"))
+    # one compilation serves both: the kernel of the Python calls is the function in the
+    # driver's library (no library of the function alone)
+    assert sorted(p.name for p in cache.glob("*.so")) == [libs[0].name]
+    fun = pr._aug((pr.index("b"),)).fun
+    assert kernels.is_compiled(fun) and d.path == libs[0]
     # a second problem with the same function: the library loaded in this process
     pr2 = brusselator()
     assert pr2._aug_newton((pr2.index("b"),)) is d

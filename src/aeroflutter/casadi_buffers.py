@@ -54,7 +54,7 @@ class BufferedFunction:
     def fun(self) -> ca.Function:
         """The function evaluated: :attr:`source` on the kernel path (built on first use)."""
         if self._fun is None:
-            fun = kernel_function(self.source, self.kernel)
+            fun = self._kernel()
             # a small function's buffer is bound once to arrays of its own: a call copies the
             # arguments in and the results out (small copies cost less than rebinding the
             # buffer); a large one (a map over many points) is bound to the caller's arrays
@@ -71,6 +71,10 @@ class BufferedFunction:
                     self._set_res(i, memoryview(a))
             self._fun = fun
         return self._fun
+
+    def _kernel(self) -> ca.Function:
+        """:attr:`source` on the kernel path (a subclass may have it from elsewhere)."""
+        return kernel_function(self.source, self.kernel)
 
     def __call__(self, *args):
         if self._fun is None:

@@ -62,8 +62,10 @@ class NewtonDriver:
     ``SINGULAR``, of the Jacobian at the solution for ``CONVERGED``, else NaN).
     """
 
-    def __init__(self, lib: ctypes.CDLL, fun: ca.Function):
+    def __init__(self, lib: ctypes.CDLL, fun: ca.Function, path: Path):
         self.lib = lib
+        self.path = path
+        self.source = fun
         self.name = fun.name()
         self.n = fun.nnz_in(0)
         self.data_size = sum(fun.nnz_in(i) for i in range(1, fun.n_in()))
@@ -90,6 +92,12 @@ class NewtonDriver:
         it = int(out[k + 1])
         hist = tuple(out[:it + 1].tolist()) if code != NONFINITE_START else (float("inf"),)
         return buf[:n].copy(), hist, it, code, float(out[k + 2])
+
+    def function(self) -> ca.Function | None:
+        """The CasADi function itself, compiled: loaded (``ca.external``) from the driver's
+        library, which holds its whole generated code; None if it does not load with the
+        function's signature."""
+        return kernels._load(self.source, self.path)
 
     def lu_solve(self, A, b, rcond_min: float):
         """Solve A x = b with the driver's LU: (x or None when singular, pivot ratio); the
@@ -161,6 +169,6 @@ def newton_driver(fun: ca.Function, kernel=None) -> NewtonDriver | None:
         except (OSError, AttributeError):
             return None
         size.restype = _I
-        return NewtonDriver(lib, fun) if size() == fun.nnz_in(0) else None
+        return NewtonDriver(lib, fun, so) if size() == fun.nnz_in(0) else None
 
     return kernels.compiled_library(name, digest, lambda: source, load, kernel, None, then)

@@ -26,7 +26,7 @@ import casadi as ca
 import numpy as np
 
 from ...casadi_buffers import BufferedFunction
-from ...kernels import check_kernel, is_compiled, kernel_function
+from ...kernels import check_kernel, kernel_function
 from ...newton_driver import newton_driver
 from ._linalg import _pencil_eig
 
@@ -36,7 +36,25 @@ def _ticks(names) -> str:
 
 
 class _Evaluator(BufferedFunction):
-    """(y, p, c) -> (r, J) of the augmented system as NumPy arrays (buffer interface)."""
+    """(y, p, c) -> (r, J) of the augmented system as NumPy arrays (buffer interface).
+
+    Off the ``vm`` path its kernel is the CasADi function inside the library of its compiled
+    Newton driver (:mod:`aeroflutter.newton_driver`, :attr:`driver`; the library holds the
+    whole generated code of the function): one compilation serves both. Where the driver
+    cannot be had (``kernel="auto"``, after its notice) the kernel is compiled on its own, or
+    the virtual machine runs it (:func:`~aeroflutter.kernels.kernel_function`).
+    """
+
+    driver = None
+
+    def _kernel(self) -> ca.Function:
+        if self.kernel != "vm":
+            self.driver = newton_driver(self.source, self.kernel)
+            fun = self.driver.function() if self.driver is not None else None
+            if fun is not None:
+                return fun
+            self.driver = None
+        return kernel_function(self.source, self.kernel)
 
     def __call__(self, y, p, c):
         r, J = BufferedFunction.__call__(self, y, p, c)
@@ -356,8 +374,8 @@ class HopfProblem:
         key = (free_idx, "newton")
         if key not in self._aug_cache:
             resjac = self._aug(free_idx)
-            self._aug_cache[key] = (newton_driver(resjac.source, self.kernel)
-                                    if is_compiled(resjac.fun) else None)
+            resjac.fun                          # the kernel and its driver, built together
+            self._aug_cache[key] = resjac.driver
         return self._aug_cache[key]
 
     def _aug_map(self, free_idx: tuple, k: int) -> BufferedFunction:
