@@ -20,7 +20,8 @@ hopf_curve_81_* on the compiled kernels and the same keys with the suffix _vm on
 virtual machine; against JAX (issue 13, ``--only jax``, skipped with a notice without the
 ``bench`` extra): vs_jax_f_call, vs_jax_j_call, vs_jax_fj_batch_1e4, vs_jax_fj_batch_1e5,
 vs_jax_hopf_point_warm, vs_jax_cold_hopf (each JAX's time over ours), the times behind them
-(jax_*_seconds, ours_*_seconds), fj_batch_points_per_second, vs_jax_cold_hopf_empty_kernel_cache;
+(jax_*_seconds, ours_*_seconds), fj_batch_points_per_second, vs_jax_cold_hopf_empty_kernel_cache,
+vs_jax_hopf_newton_compiled (the warm point's Newton loop ran in the compiled driver);
 bench_openblas_threads. docs/performance.md has the table.
 """
 from __future__ import annotations
@@ -595,6 +596,9 @@ def bench_jax(results):
     results["ours_cold_hopf_vm_seconds"] = cold_o_vm
     results["vs_jax_cold_hopf_empty_kernel_cache"] = cold_j / cold_o_cc
     results["vs_jax_kernels_compiled"] = compiled
+    # the warm Hopf point's Newton loop ran in the compiled driver (aeroflutter.newton_driver)
+    results["vs_jax_hopf_newton_compiled"] = problem._aug_newton((problem.index("mu"),)) \
+        is not None
     results["vs_jax_version"] = jax.__version__
     results["vs_jax_hopf_mu"] = hp["mu"]
     results["vs_jax_hopf_iterations"] = [hp.iterations, int(itj)]
@@ -608,7 +612,8 @@ def bench_jax(results):
               f"{unit}: JAX/ours {theirs / ours:6.2f}x (target >= 2x: {theirs / ours >= 2})")
     print(f"vs JAX: f + J batched {batch_rate:.3g} points/s (target >= 1e6: "
           f"{batch_rate >= 1e6}); agreement {worst:.1e}; Hopf mu {hp['mu']:.12f} "
-          f"({hp.iterations} vs {int(itj)} Newton steps, mu rel diff {mu_rel:.1e}); "
+          f"({hp.iterations} vs {int(itj)} Newton steps, mu rel diff {mu_rel:.1e}; Newton "
+          f"{'compiled' if results['vs_jax_hopf_newton_compiled'] else 'in Python'}); "
           f"cold with an empty kernel cache {cold_o_cc:.2f} s "
           f"(JAX/ours {cold_j / cold_o_cc:.2f}x), on the VM {cold_o_vm:.2f} s; "
           f"warm Hopf through locate_hopf's defaults (eigenvalues, rates) "
