@@ -10,7 +10,9 @@ reordered) and of the residual norms (a sequential sum against BLAS's ddot). Eac
 therefore differs by about cond(J) eps |step|, and Newton's map has a zero derivative at the
 root (quadratic convergence), so a difference in one iterate is contracted by the next step,
 not amplified: the located points differ by a few ulps of |y| plus cond(J) eps times the last
-step (below 1e-8 here), far below the 1e-12 relative (absolute below 1) asserted. A wrong
+step. Model B's augmented Jacobian has cond(J) about 3.5e8 and its last step is below 1e-7, so
+that term is below 1e-14 (measured: mu and omega equal to 1.6e-16 to 3.5e-16 relative, x to
+9e-16, on both systems), far below the 1e-12 relative (absolute below 1) asserted. A wrong
 driver (another stopping test, a lost pivot, a step not taken) would differ by the size of a
 Newton step, 1e-8 or more. The residual histories are compared the same way: each entry is a
 norm of a residual of size |J| |error|, and the iterates agree to rounding.
