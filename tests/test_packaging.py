@@ -34,7 +34,8 @@ def test_wheel_ships_generated_functions_and_loads_outside_checkout(wheel, tmp_p
     names = zipfile.ZipFile(wheel).namelist()
     for required in ("aeroflutter_generated/MANIFEST.json",
                      "aeroflutter_generated/threedof/threedof_casadi.py",
-                     "aeroflutter_generated/threedof/threedof.tex", "aeroflutter/cli/app.py"):
+                     "aeroflutter_generated/threedof/threedof.tex", "aeroflutter/cli/app.py",
+                     "aeroflutter/newton_driver.c"):    # the compiled Newton driver's source
         assert required in names, required
     for required in ("derivations/__main__.py", "derivations/common/emitter.py",
                      "derivations/pitchplunge/model.py"):  # the toolkit of `aeroflutter derive`
