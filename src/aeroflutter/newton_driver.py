@@ -90,8 +90,8 @@ class NewtonDriver:
             raise RuntimeError(f"the compiled Newton driver of `{self.name}` stopped: {what}")
         out = buf[n + d:]
         it = int(out[k + 1])
-        hist = tuple(out[:it + 1].tolist()) if code != NONFINITE_START else (float("inf"),)
-        return buf[:n].copy(), hist, it, code, float(out[k + 2])
+        # NONFINITE_START: iterations 0, history (inf,) as the Python loop gives it
+        return buf[:n].copy(), tuple(out[:it + 1].tolist()), it, code, float(out[k + 2])
 
     def function(self) -> ca.Function | None:
         """The CasADi function itself, compiled: loaded (``ca.external``) from the driver's
