@@ -274,6 +274,30 @@ def test_driver_equals_python_newton_on_model_b(system, monkeypatch):
     _close(full["mu"], got["mu"])
 
 
+@needs_cc
+@pytest.mark.parametrize("lock", [(), ("beta",)])
+def test_driver_equals_python_newton_on_model_a(lock, monkeypatch):
+    """Model A's damped flutter onset (ThreeDof.flutter_hopf: Newton in the airspeed)."""
+    from aeroflutter import ThreeDof, ThreeDofParameters
+
+    params = ThreeDofParameters.preset("seed-baseline").with_damping_ratios(alpha=0.01, h=0.01)
+    model = ThreeDof(params, lock=lock, kernel="compiled")
+    problem = model.hopf_problem
+    key = ((problem.index("v"),), "newton")
+    onset = model.flutter_hopf()          # from the detector's bracket: converged at once
+    assert problem._aug_newton(key[0]) is not None
+    start = dict(v_guess=0.95 * onset["v"], omega_guess=onset.omega)   # some Newton steps
+    got = model.flutter_hopf(**start)
+    with monkeypatch.context() as m:
+        m.setitem(problem._aug_cache, key, None)        # the Python loop
+        ref = model.flutter_hopf(**start)
+    _same(got, ref, "v")
+    assert got.converged and got.iterations >= 3
+    _close(got["v"], onset["v"], 1e-10)
+    # the crossing rate, from the point: its rounding and the eigenvector's (1e-10 allowed)
+    _close(got.crossing_rate["v"], ref.crossing_rate["v"], 1e-10)
+
+
 # -- the paths and the fallback --------------------------------------------------------------
 def test_vm_path_runs_newton_in_python():
     pr = brusselator("vm")

@@ -621,9 +621,11 @@ def test_buffered_function_shapes_and_errors():
 
 def test_locate_hopf_many_equals_locate_hopf_start_by_start():
     """The batched Newton gives each start's locate_hopf point: the converged ones by the
-    same full steps (the same LAPACK LU, so equal to rounding: 1e-14 relative), and the
-    starts off the plain path (here: too few iterations, a singular augmented Jacobian)
-    with locate_hopf's own status and message."""
+    same full steps (equal to rounding: 1e-14 relative; on a compiled problem locate_hopf
+    runs in the compiled Newton driver, whose LU rounds differently from LAPACK's, so a
+    residual norm of the history moves by |J| times an iterate's rounding, about 1e-15
+    absolute here: 1e-13 allowed), and the starts off the plain path (here: too few
+    iterations, a singular augmented Jacobian) with locate_hopf's own status and message."""
     from aeroflutter.solvers.bifurcation.location import locate_hopf_many
 
     pr = brusselator()
@@ -646,7 +648,7 @@ def test_locate_hopf_many_equals_locate_hopf_start_by_start():
         assert m.omega == pytest.approx(o.omega, rel=1e-14)
         np.testing.assert_allclose(m.x, o.x, rtol=1e-14)
         np.testing.assert_allclose(m.residual_history[:-1], o.residual_history[:-1],
-                                   rtol=1e-8)
+                                   rtol=1e-8, atol=1e-13)
         assert m.eigenvalues is None and m.crossing_rate is None
     short = locate_hopf_many(pr, starts[:2], values[:2], "b", omegas[:2], vecs[:2],
                              max_iter=1)

@@ -38,17 +38,19 @@ def _ticks(names) -> str:
 class _Evaluator(BufferedFunction):
     """(y, p, c) -> (r, J) of the augmented system as NumPy arrays (buffer interface).
 
-    Off the ``vm`` path its kernel is the CasADi function inside the library of its compiled
-    Newton driver (:mod:`aeroflutter.newton_driver`, :attr:`driver`; the library holds the
-    whole generated code of the function): one compilation serves both. Where the driver
-    cannot be had (``kernel="auto"``, after its notice) the kernel is compiled on its own, or
+    Off the ``vm`` path a square system's kernel (one free parameter: as many equations as
+    unknowns) is the CasADi function inside the library of its compiled Newton driver
+    (:mod:`aeroflutter.newton_driver`, :attr:`driver`; the library holds the whole generated
+    code of the function): one compilation serves both. Where the driver cannot be had
+    (``kernel="auto"``, after its notice) and for the curve's system (two free parameters,
+    continued by :func:`~.continuation.continue_hopf`, no Newton driver) the kernel is compiled on its own, or
     the virtual machine runs it (:func:`~aeroflutter.kernels.kernel_function`).
     """
 
     driver = None
 
     def _kernel(self) -> ca.Function:
-        if self.kernel != "vm":
+        if self.kernel != "vm" and self.source.nnz_out(0) == self.source.nnz_in(0):
             self.driver = newton_driver(self.source, self.kernel)
             fun = self.driver.function() if self.driver is not None else None
             if fun is not None:
