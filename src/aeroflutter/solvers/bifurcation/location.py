@@ -247,6 +247,12 @@ def locate_hopf(problem: HopfProblem, x0, lam_values: Mapping, free: str, omega0
                 rates: bool = True) -> HopfPoint:
     """Locate a Hopf point by Newton's method on the augmented system (exact Jacobian).
 
+    On a compiled problem the whole Newton solve is one call of its compiled Newton driver
+    (:mod:`aeroflutter.newton_driver`); on CasADi's virtual machine, or where the driver
+    cannot be built, the same loop runs in Python (:func:`_newton`). Both stop by the same
+    tests and their statuses and messages are made by the same code; the points agree to
+    rounding.
+
     Parameters
     ----------
     problem : the problem.
