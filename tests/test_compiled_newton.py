@@ -247,6 +247,26 @@ def test_statuses_reproduce_the_python_loop(monkeypatch):
     assert statuses == {"converged", "not-converged", "singular"}
 
 
+@needs_cc
+@pytest.mark.parametrize("a", [0.7, 1.3, 2.0])
+def test_stagnation_at_the_round_off_floor(a, monkeypatch):
+    """tol below the round-off floor: both loops stop by the stagnation test (a step below
+    4 eps (1 + |y|) with |r| > tol). That test fires at rounding level, where the two loops'
+    roundings differ, so the iteration count may differ by one and the residual in the
+    message is round-off; the point is the same to 1e-12."""
+    pr = brusselator()
+    b = 1 + a * a + 0.4
+    got, ref = _both(pr, monkeypatch, [a, b / a], {"a": a, "b": b}, "b", tol=1e-300,
+                     eigenvalues=False, rates=False)
+    for hp in (got, ref):
+        assert hp.status == "not-converged" and "Newton stagnated at residual" in hp.message
+        assert hp.residual < 1e-14
+    assert abs(got.iterations - ref.iterations) <= 1
+    _close(got["b"], ref["b"])
+    _close(got.omega, ref.omega)
+    _close(got.x, ref.x)
+
+
 # -- model B --------------------------------------------------------------------------------
 @needs_cc
 @pytest.mark.parametrize("system", ["simplified", "full"])
