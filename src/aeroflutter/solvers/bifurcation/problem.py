@@ -28,11 +28,32 @@ import numpy as np
 from ...casadi_buffers import BufferedFunction
 from ...errors import backticked as _ticks  # (the name location and continuation import)
 from ...kernels import check_kernel, kernel_function
+from ...newton_driver import newton_driver
 from ._linalg import _pencil_eig
 
 
 class _Evaluator(BufferedFunction):
-    """(y, p, c) -> (r, J) of the augmented system as NumPy arrays (buffer interface)."""
+    """(y, p, c) -> (r, J) of the augmented system as NumPy arrays (buffer interface).
+
+    Off the ``vm`` path a square system's kernel (one free parameter: as many equations as
+    unknowns) is the CasADi function inside the library of its compiled Newton driver
+    (:mod:`aeroflutter.newton_driver`, :attr:`driver`; the library holds the whole generated
+    code of the function): one compilation serves both. Where the driver cannot be had
+    (``kernel="auto"``, after its notice) and for the curve's system (two free parameters,
+    continued by :func:`~.continuation.continue_hopf`, no Newton driver) the kernel is compiled on its own, or
+    the virtual machine runs it (:func:`~aeroflutter.kernels.kernel_function`).
+    """
+
+    driver = None
+
+    def _kernel(self) -> ca.Function:
+        if self.kernel != "vm" and self.source.nnz_out(0) == self.source.nnz_in(0):
+            self.driver = newton_driver(self.source, self.kernel)
+            fun = self.driver.function() if self.driver is not None else None
+            if fun is not None:
+                return fun
+            self.driver = None
+        return kernel_function(self.source, self.kernel)
 
     def __call__(self, y, p, c):
         r, J = BufferedFunction.__call__(self, y, p, c)
@@ -272,16 +293,21 @@ class HopfProblem:
         ``names`` order from a complete {name: value} mapping, then the k data values."""
         if not isinstance(values, Mapping):
             raise ValueError("parameter values must be a mapping {name: value}")
-        unknown = [k for k in values if k not in self._index]
-        if unknown:
-            raise ValueError(f"unknown parameter(s) {_ticks(unknown)}; "
-                             f"the problem has {_ticks(self.names)}")
-        missing = [k for k in self.names if k not in values]
-        if missing:
+        try:
+            # as many keys as names and every name found: no other key
+            p = np.array([float(values[k]) for k in self.names]) \
+                if len(values) == len(self.names) else None
+        except KeyError:
+            p = None
+        if p is None:
+            unknown = [k for k in values if k not in self._index]
+            if unknown:
+                raise ValueError(f"unknown parameter(s) {_ticks(unknown)}; "
+                                 f"the problem has {_ticks(self.names)}")
+            missing = [k for k in self.names if k not in values]
             raise ValueError(f"missing value(s) for {_ticks(missing)} (no defaults)")
-        p = np.array([float(values[k]) for k in self.names])
-        bad = [k for k, v in zip(self.names, p) if not np.isfinite(v)]
-        if bad:
+        if not np.isfinite(p).all():
+            bad = [k for k, v in zip(self.names, p) if not np.isfinite(v)]
             raise ValueError(f"parameter(s) {_ticks(bad)} must be finite")
         return np.concatenate([p, self._data_values]) if self._data_values.size else p
 
@@ -295,7 +321,7 @@ class HopfProblem:
         x0 = np.asarray(x0, dtype=float).ravel()
         if x0.shape != (self.n,):
             raise ValueError(f"`{label}` must have {self.n} entries, got {x0.size}")
-        if not np.all(np.isfinite(x0)):
+        if not np.isfinite(x0).all():
             raise ValueError(f"`{label}` must be finite")
         return x0
 
@@ -339,6 +365,17 @@ class HopfProblem:
             f"{self.name}_aug_r", [y, pf, c], [R], ["y", "p", "c"], ["r"]), self.kernel))
         self._aug_cache[free_idx] = resjac
         return resjac
+
+    def _aug_newton(self, free_idx: tuple):
+        """The compiled Newton driver of :meth:`_aug` (:mod:`aeroflutter.newton_driver`), or
+        None where :meth:`_aug` runs on CasADi's virtual machine or (``kernel="auto"``, after
+        a notice) the driver cannot be built; built on first use, shared with :meth:`bind`."""
+        key = (free_idx, "newton")
+        if key not in self._aug_cache:
+            resjac = self._aug(free_idx)
+            resjac.fun                          # the kernel and its driver, built together
+            self._aug_cache[key] = resjac.driver
+        return self._aug_cache[key]
 
     def _aug_map(self, free_idx: tuple, k: int) -> BufferedFunction:
         """:meth:`_aug` mapped over k columns of (y, p, c): one CasADi call evaluates the
