@@ -437,3 +437,24 @@ def test_located_events_lie_in_their_brackets():
     for e in converged:
         w = 2 * (e.bracket[1] - e.bracket[0]) + 1e-12
         assert e.bracket[0] - w <= e.value <= e.bracket[1] + w, e
+
+
+def test_lb16_slow_crossing_is_located_beyond_its_tiny_bracket():
+    """Reported: `aeroflutter hopf lb16 --system simplified --preset reference --param mu
+    --range 21 22.5` ended "not-converged" ("Newton left the bracket"). The pair crosses
+    slowly there (d Re(lambda)/d mu = -0.0105 against ||J||_F = 3.2e3): the bisection's
+    bracket, 1.1e-10 wide, is decided by real parts whose rounding (about 2e-12) moves it
+    by up to 2e-10, and Newton's point (the same from every start to 2e-11) lies 4e-10
+    from it. The located point is accepted within the bracket's resolution
+    (scan._resolution, 4e-9 here) and equals the model's own search to 1e-12 (both solve
+    the augmented system to a residual below 1e-13)."""
+    from aeroflutter.models.lb16.hopf import find_hopf_points
+
+    s = System("lb16", "simplified", preset="reference")
+    scan = s.scan("mu", 21.0, 22.5)
+    assert scan.status == "ok", scan.message
+    [hopf] = [e for e in scan.events if e.kind == "hopf"]
+    assert (hopf.status, hopf.locator) == ("converged", "hopf-newton"), hopf.message
+    ref = find_hopf_points(LB16.from_spec(10, 0.3, 0.6, 20), "simplified", (21.0, 22.5),
+                           u_star="fixed")
+    assert abs(hopf.value - ref.mu) <= 1e-12 * ref.mu

@@ -142,7 +142,7 @@ def scan(system, name: str, lo: float, hi: float, points: int = 201, *,
         return any(cr.lo - xtol <= ev.value <= cr.hi + xtol for ev in found)
 
     search, events = scan_crossings(
-        eigs, grid, lambda cr: _locate_pair(system, at, name, cr, lyapunov),
+        eigs, grid, lambda cr: _locate_pair(system, at, name, cr, lyapunov, re_tol),
         lambda cr: _locate_real(system, at, name, cr, xtol, (lo, hi)), boundary=boundary,
         surfaces=surfaces, order=lambda e: e.value, xtol=xtol, re_tol=re_tol)
     counts = np.asarray(search.counts)
@@ -174,10 +174,32 @@ def _boundary(system, at, name, a, b, i, xtol) -> ScanEvent:
                      switches=(switch,))
 
 
-def _inside(cr, value) -> bool:
-    """Whether a located value lies in its detection bracket (to twice its width)."""
-    w = 2 * (cr.hi - cr.lo) + 1e-12 * (1 + abs(cr.value))
+def _inside(cr, value, resolution: float = 0.0) -> bool:
+    """Whether a located value lies in its detection bracket (to twice its width, plus the
+    bracket's ``resolution``: how far rounding may put it off the crossing)."""
+    w = 2 * (cr.hi - cr.lo) + 1e-12 * (1 + abs(cr.value)) + resolution
     return cr.lo - w <= value <= cr.hi + w
+
+
+#: rounding level of a computed real part, in units of EPS ||J||_F (:func:`_resolution`)
+_EIG_ROUNDING = 64.0
+
+
+def _resolution(J, rate, re_tol) -> float:
+    """How far the detector's bracket of a Hopf crossing may lie from the crossing itself
+    [parameter units]: (re_tol + 64 EPS ||J||_F) / |d Re(lambda) / d parameter|.
+
+    The bisection follows the sign of Re(lambda) - re_tol (the count's margin), so its
+    bracket sits where Re(lambda) = re_tol, re_tol / |rate| from the crossing; and the real
+    parts it compares carry rounding errors of order EPS ||J|| (a backward-stable
+    eigensolver; measured on model B: up to 5 EPS ||J||_F), so the sign is decided only to
+    about 64 EPS ||J||_F / |rate|. Where the eigenvalue crosses slowly against ||J|| this is
+    wider than the bracket (model B simplified along mu near 21.87: |rate| 0.0105, ||J||_F
+    3.2e3: 4e-9 against a bracket of 1e-10). 0 when the rate is unknown or zero.
+    """
+    if rate is None or not (abs(rate) > 0 and math.isfinite(rate)):
+        return 0.0
+    return (re_tol + _EIG_ROUNDING * EPS * float(np.linalg.norm(J))) / abs(rate)
 
 
 def _unclassified(system, at, name, cr) -> ScanEvent:
@@ -188,7 +210,11 @@ def _unclassified(system, at, name, cr) -> ScanEvent:
                      x=at(cr.value).x)
 
 
-def _locate_pair(system, at, name, cr, lyapunov) -> ScanEvent:
+def _locate_pair(system, at, name, cr, lyapunov, re_tol: float = 0.0) -> ScanEvent:
+    """The Hopf point of a complex-pair bracket: Newton on the augmented system from the
+    equilibrium at the bracket (a coalescence for an undamped model). The located point is
+    the bracket's crossing when it lies in the bracket widened by :func:`_resolution`;
+    otherwise Newton went to another point ("not-converged")."""
     direction = cr.direction
     x0 = at(cr.value).x
     if system.reversible(**{name: cr.value}):
@@ -219,7 +245,7 @@ def _locate_pair(system, at, name, cr, lyapunov) -> ScanEvent:
                          "bisection on Re(lambda)", x=x0)
     l1 = first_lyapunov(problem, hp).l1 if lyapunov else None
     value = hp.parameters[name]
-    inside = _inside(cr, value)
+    inside = _inside(cr, value, _resolution(J, (hp.crossing_rate or {}).get(name), re_tol))
     msg = hp.message if inside else (f"Newton left the bracket [{cr.lo:.10g}, "
                                      f"{cr.hi:.10g}] (reached {value:.10g})")
     return ScanEvent("hopf", value if inside else cr.value,
