@@ -242,7 +242,10 @@ def _continue_one(setup_ln: LB16Hopf, start: HopfEvent, w_range, mu_range, step,
     vals = dict(hp.parameters)
     vals["ln_mu"] = math.log(vals.pop("mu"))
     vals = {n: vals[n] for n in setup_ln.names}
-    seed = locate_hopf(problem, hp.x, vals, "ln_mu", omega0=hp.omega, v0=hp.eigenvector)
+    # the seed's eigenvalues and crossing rates are not used (the curve's start point is
+    # continue_hopf's own): not computed
+    seed = locate_hopf(problem, hp.x, vals, "ln_mu", omega0=hp.omega, v0=hp.eigenvector,
+                       eigenvalues=False, rates=False)
     if seed.status != "converged":
         return (), (), "singular", f"the start point did not converge in ln_mu: {seed.message}"
     bounds = {"omega_bar": tuple(w_range), "ln_mu": (math.log(mu_range[0]),
@@ -314,22 +317,25 @@ def _curve_result(setup_ln: LB16Hopf, system, start, points, events, status, mes
                        events=tuple(events), status=status, message=message)
 
 
-def _curve_start(setup: LB16Hopf, curve: LBHopfCurve, w: float):
+def _curve_start(setup: LB16Hopf, curve: LBHopfCurve, w: float, fixed: dict):
     """(x0, omega0, v0, values) of Newton in mu at omega_bar = w, seeded from the curve's
-    interpolated point and eigenvector; None when w is off the curve."""
+    interpolated point and eigenvector; None when w is off the curve. ``fixed``: the
+    set-up's values with the segment's fixed parameters (:func:`_segment_values`)."""
     wb = curve.omega_bar
     if wb.size < 1:
         return None
     best = None
-    for i in range(wb.size - 1):
+    # the intervals [wb[i], wb[i + 1]] that hold w (to _GRID_RTOL), found at once
+    lo, hi = np.minimum(wb[:-1], wb[1:]), np.maximum(wb[:-1], wb[1:])
+    slack = _GRID_RTOL * abs(w)
+    for i in np.flatnonzero((lo - slack <= w) & (w <= hi + slack)).tolist():
         a, b = wb[i], wb[i + 1]
-        if min(a, b) - _GRID_RTOL * abs(w) <= w <= max(a, b) + _GRID_RTOL * abs(w):
-            t = 0.0 if a == b else min(max((w - a) / (b - a), 0.0), 1.0)
-            j = i if t < 0.5 else i + 1
-            mu0 = math.exp((1 - t) * math.log(curve.mu[i]) + t * math.log(curve.mu[i + 1]))
-            cand = (i, t, j, mu0)
-            if best is None or mu0 > best[3]:     # a fold: the upper branch
-                best = cand
+        t = 0.0 if a == b else min(max((w - a) / (b - a), 0.0), 1.0)
+        j = i if t < 0.5 else i + 1
+        mu0 = math.exp((1 - t) * math.log(curve.mu[i]) + t * math.log(curve.mu[i + 1]))
+        cand = (i, t, j, mu0)
+        if best is None or mu0 > best[3]:     # a fold: the upper branch
+            best = cand
     if best is None:
         if wb.size == 1 and abs(wb[0] - w) <= _GRID_RTOL * max(1.0, abs(w)):
             best = (0, 0.0, 0, float(curve.mu[0]))
@@ -340,10 +346,16 @@ def _curve_start(setup: LB16Hopf, curve: LBHopfCurve, w: float):
     k = min(i + 1, len(pts) - 1)
     x0 = (1 - t) * pts[i].x + t * pts[k].x
     om0 = (1 - t) * pts[i].omega + t * pts[k].omega
-    vals = setup.merged(**{n: v for n, v in pts[j].parameters.items()
-                           if n in setup.names})
+    vals = dict(fixed)
     vals.update(omega_bar=float(w), mu=float(mu0))
     return x0, om0, pts[j].eigenvector, vals
+
+
+def _segment_values(setup: LB16Hopf, curve: LBHopfCurve) -> dict:
+    """The set-up's values with those of the segment's points (the parameters other than
+    omega_bar and ln_mu are the same at every point of a continued segment)."""
+    return setup.merged(**{n: v for n, v in curve.points[0].parameters.items()
+                           if n in setup.names})
 
 
 def _sample_curve_many(setup: LB16Hopf, curve: LBHopfCurve, ws, tol: float) -> dict:
@@ -351,7 +363,8 @@ def _sample_curve_many(setup: LB16Hopf, curve: LBHopfCurve, ws, tol: float) -> d
     ``ws``: Newton in mu at omega_bar = w from the curve (:func:`_curve_start`), the solves
     of all of them batched (:func:`~aeroflutter.solvers.bifurcation.location.locate_hopf_many`:
     each point the one :func:`~aeroflutter.solvers.bifurcation.locate_hopf` gives)."""
-    starts = {w: _curve_start(setup, curve, w) for w in ws}
+    fixed = _segment_values(setup, curve) if curve.points else None
+    starts = {w: _curve_start(setup, curve, w, fixed) for w in ws}
     on = [w for w, s in starts.items() if s is not None]
     hps = locate_hopf_many(setup.problem(curve.switches), [starts[w][0] for w in on],
                            [starts[w][3] for w in on], "mu", [starts[w][1] for w in on],
