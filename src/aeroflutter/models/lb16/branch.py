@@ -287,6 +287,15 @@ class _Structure:
                                                                            key), self.kernel)
         return self._fast[key]
 
+    def state_maps(self, k: int) -> tuple[BufferedFunction, BufferedFunction]:
+        """``p_fun`` and ``switches_fun`` mapped over k columns (each column evaluated as
+        one call of the function: :meth:`LB16Hopf.at_states`)."""
+        key = ("state", int(k))
+        if key not in self._fast:
+            self._fast[key] = (BufferedFunction(self.p_fun.fun.map(int(k)), self.kernel),
+                               BufferedFunction(self.switches_fun.fun.map(int(k)), self.kernel))
+        return self._fast[key]
+
     def fast_root(self) -> BufferedFunction:
         """The fast step's root alone: (theta_guess, lam, p_model) -> (theta, last_step, x)
         (no switches, no Jacobian; for locating boundary events)."""
@@ -466,6 +475,24 @@ class LB16Hopf:
         vals = dict(zip(self.names, (float(v) for v in self._lam_vector(values))))
         x = np.asarray(x, float).ravel()
         return self._classify(vals, x, self.p(vals), theta=float(x[X13]), roots=0)
+
+    def at_states(self, values, xs) -> list:
+        """:meth:`at_state` at k pairs (``values[j]``, ``xs[j]``): the parameter vectors and
+        live switches of all k in one mapped call each (:meth:`_Structure.state_maps`; the
+        same generated functions column by column, so the same BranchPoints)."""
+        xs = [np.asarray(x, float).ravel() for x in xs]
+        k = len(xs)
+        if k == 0:
+            return []
+        vals = [dict(zip(self.names, (float(v) for v in self._lam_vector(vv))))
+                for vv in values]
+        lam = np.array([[vv[n] for n in self.names] for vv in vals]).T
+        p_map, s_map = self._st.state_maps(k)
+        P = p_map(lam, np.repeat(self._data[:, None], k, axis=1))[0]
+        o = np.asarray(self.model.o, float).ravel()
+        S = s_map(np.array(xs).T, P, np.repeat(o[:, None], k, axis=1))[0]
+        return [self._classify(vals[j], xs[j], P[:, j].copy(), theta=float(xs[j][X13]),
+                               roots=0, switches=S[:, j].copy()) for j in range(k)]
 
     def _classify(self, vals, x, p, *, theta, roots, switches=None) -> BranchPoint:
         m = self.model

@@ -301,8 +301,8 @@ def _curve_result(setup_ln: LB16Hopf, system, start, points, events, status, mes
     n = len(points)
     arr = {k: np.empty(n) for k in ("w", "mu", "om", "th", "x9", "x13", "d9", "d13")}
     region = np.zeros(n, dtype=int)
-    for i, pt in enumerate(points):
-        bp = setup_ln.at_state(pt.parameters, pt.x)
+    bps = setup_ln.at_states([pt.parameters for pt in points], [pt.x for pt in points])
+    for i, (pt, bp) in enumerate(zip(points, bps)):
         arr["w"][i], arr["mu"][i] = pt["omega_bar"], math.exp(pt["ln_mu"])
         arr["om"][i], arr["th"][i] = pt.omega, pt.x[X13]
         arr["x9"][i], arr["x13"][i] = pt.x[X9], pt.x[X13]
@@ -369,17 +369,17 @@ def _sample_curve_many(setup: LB16Hopf, curve: LBHopfCurve, ws, tol: float) -> d
     hps = locate_hopf_many(setup.problem(curve.switches), [starts[w][0] for w in on],
                            [starts[w][3] for w in on], "mu", [starts[w][1] for w in on],
                            [starts[w][2] for w in on], tol=tol)
+    bps = setup.at_states([hp.parameters for hp in hps], [hp.x for hp in hps])
     out = dict.fromkeys(ws)
-    for w, hp in zip(on, hps):
-        out[w] = (_curve_sample(setup, curve, w, hp), hp)
+    for w, hp, bp in zip(on, hps, bps):
+        out[w] = (_curve_sample(curve, w, hp, bp), hp)
     return out
 
 
-def _curve_sample(setup: LB16Hopf, curve: LBHopfCurve, w: float, hp):
+def _curve_sample(curve: LBHopfCurve, w: float, hp, bp):
     """The table entry (without l1) of the point ``hp`` located at omega_bar = w on
-    ``curve``."""
+    ``curve``, its fixed point classified as ``bp`` (:meth:`LB16Hopf.at_state`)."""
     status, msg = hp.status, hp.message
-    bp = setup.at_state(hp.parameters, hp.x)
     frozen = tuple(int(curve.switches[q]) for q in REGION_SWITCHES)
     if status == "converged" and bp.state != frozen:
         status = "not-converged"

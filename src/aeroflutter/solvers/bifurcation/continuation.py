@@ -198,9 +198,13 @@ class _Corrected(NamedTuple):
 
 def _bordered_norm(r, g) -> float:
     """sqrt(|r|^2 + g^2); inf (not an overflow warning) when a trial step's residual is
-    beyond the float range: the callers halve such a step."""
-    with np.errstate(over="ignore", invalid="ignore"):
-        return math.sqrt(float(r @ r) + g * g)
+    beyond the float range: the callers halve such a step.
+
+    ``np.vdot(r, r)`` is the BLAS dot of ``r @ r`` (the same value) without NumPy's
+    floating-point error check, which would warn on the overflow (cheaper than an
+    ``np.errstate`` block around ``r @ r``, on the corrector's every iteration).
+    """
+    return math.sqrt(float(np.vdot(r, r)) + g * g)
 
 
 def _chord_correct(bs: _Bordered, y_pred, y_base, wt, h, tol, max_iter,
