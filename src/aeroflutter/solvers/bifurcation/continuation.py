@@ -111,6 +111,9 @@ class HopfCurve:
 # ---------------------------------------------------------------------------------------------
 _CHORD_RATIO = 0.25    # residual contraction above which the chord corrector refreshes J
 _FOLD_SAFETY = 10.0    # margin on the chord tangent's error in the fold test
+# The products of two vectors on the hot paths are ``a.dot(b)``, not ``a @ b``: the same BLAS
+# dot (the same value), without matmul's generalized-ufunc dispatch, which costs about as
+# much again as the dot of a few dozen values.
 
 
 class _Bordered:
@@ -227,8 +230,8 @@ def _chord_correct(bs: _Bordered, y_pred, y_base, wt, h, tol, max_iter,
     y = y_lu = y_pred
     r = bs.jacobian(y)
     M[-1] = wt
-    target = float(wt @ y_base) + h          # the arclength row is wt.y - target
-    g = float(wt @ y) - target
+    target = float(wt.dot(y_base)) + h          # the arclength row is wt.y - target
+    g = float(wt.dot(y)) - target
     res = _bordered_norm(r, g)
     if not math.isfinite(res):
         return _Corrected(y, (float("inf"),), 0, "not-converged",
@@ -251,7 +254,7 @@ def _chord_correct(bs: _Bordered, y_pred, y_base, wt, h, tol, max_iter,
         rhs[:-1] = r
         rhs[-1] = g
         d, _info = _getrs(lu, piv, rhs)
-        dd = float(d @ d)
+        dd = float(d.dot(d))
         if not math.isfinite(dd):
             return _Corrected(y, tuple(hist), it, "singular", f"non-finite correction at "
                               f"iteration {it}", lu, piv, y_lu, refreshes)
@@ -259,7 +262,7 @@ def _chord_correct(bs: _Bordered, y_pred, y_base, wt, h, tol, max_iter,
         for _ in range(12):
             y_try = y - d if step == 1.0 else y - step * d
             r = bs.residual(y_try)
-            g = float(wt @ y_try) - target
+            g = float(wt.dot(y_try)) - target
             res_try = _bordered_norm(r, g)
             if math.isfinite(res_try):
                 break
@@ -275,7 +278,7 @@ def _chord_correct(bs: _Bordered, y_pred, y_base, wt, h, tol, max_iter,
             return _Corrected(y, tuple(hist), it, "not-converged", f"corrector diverged "
                               f"(residual {res_try:.3g} at iteration {it})", lu, piv, y_lu,
                               refreshes)
-        if res_try > tol and step * math.sqrt(dd) <= 4 * EPS * (1 + math.sqrt(float(y @ y))):
+        if res_try > tol and step * math.sqrt(dd) <= 4 * EPS * (1 + math.sqrt(float(y.dot(y)))):
             return _Corrected(y, tuple(hist), it, "not-converged", f"corrector stagnated at "
                               f"residual {res_try:.3g} > tol {tol:.3g} (round-off floor?)",
                               lu, piv, y_lu, refreshes)
@@ -285,7 +288,7 @@ def _chord_correct(bs: _Bordered, y_pred, y_base, wt, h, tol, max_iter,
                 or math.log(tol / res) / math.log(rate) > max_iter - it):
             r = bs.jacobian(y)
             M[-1] = wt
-            g = float(wt @ y) - target
+            g = float(wt.dot(y)) - target
             lu, piv, rcond = _factor(M)
             if lu is None:
                 return _Corrected(y, tuple(hist), it, "singular", f"augmented Jacobian "
@@ -388,7 +391,7 @@ class _Continuation:
 
     # -- weighted products, normalisation, tangents, correctors ---------------------------------
     def wdot(self, a, b):
-        return float((self.W * a) @ b)
+        return float((self.W * a).dot(b))
 
     def wnorm(self, a):
         return math.sqrt(max(self.wdot(a, a), 0.0))
@@ -572,7 +575,7 @@ class _Continuation:
         # closed curve: back at the start, having passed its normal plane
         y_start, wt_start = self.y_start, self.wt_start
         if self.accepted >= 3 and self.wnorm(y_new - y_start) <= h \
-                and float(wt_start @ (y_start - y)) > 0 >= float(wt_start @ (y_start - y_new)):
+                and float(wt_start.dot(y_start - y)) > 0 >= float(wt_start.dot(y_start - y_new)):
             return self.outcome("closed", f"the curve closed on its start after "
                                           f"{self.accepted} steps")
         return self.advance(y_new, t_new, kappa_step, it, cr.refreshes)
@@ -582,7 +585,7 @@ class _Continuation:
         tangent) when it has grown; grow the step after an easy corrector."""
         n = self.n
         vr, vi = y[n:2 * n], y[2 * n:3 * n]
-        if float(vr @ vr + vi @ vi) > 4.0:
+        if float(vr.dot(vr) + vi.dot(vi)) > 4.0:
             y, self.c = self.norm_c(y)
             self.bs.set_c(self.c)
             t2 = self.tangent(y, t)
