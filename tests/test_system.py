@@ -444,8 +444,8 @@ def test_lb16_slow_crossing_is_located_beyond_its_tiny_bracket():
     --range 21 22.5` ended "not-converged" ("Newton left the bracket"). The pair crosses
     slowly there (d Re(lambda)/d mu = -0.0105 against ||J||_F = 3.2e3): the bisection's
     bracket, 1.1e-10 wide, is decided by real parts whose rounding (about 2e-12) moves it
-    by up to 2e-10, and Newton's point (the same from every start to 2e-11) lies 4e-10
-    from it. The located point is accepted within the bracket's resolution
+    by up to 2e-10, and Newton's point (the same from every start to 2e-11) lies 3e-10
+    below it. The located point is accepted within the bracket's resolution
     (scan._resolution, 4e-9 here) and equals the model's own search to 1e-12 (both solve
     the augmented system to a residual below 1e-13)."""
     from aeroflutter.models.lb16.hopf import find_hopf_points
