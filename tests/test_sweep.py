@@ -364,3 +364,51 @@ def test_cli_lb_study_with_workers_prints_the_serial_json(capsys):
     assert rc == rc2 == 0 and parallel == serial
     rc, _out, err = _cli(argv + ["--workers", "0"], capsys)
     assert rc == 2 and "`--workers` must be >= 1" in err
+
+
+def _openblas_threads():
+    """The thread count of the OpenBLAS this process has loaded (NumPy's), or None."""
+    import ctypes
+    with open("/proc/self/maps") as fh:
+        libs = sorted({ln.split()[-1] for ln in fh if "openblas" in ln and ".so" in ln})
+    for path in libs:
+        lib = ctypes.CDLL(path)
+        for name in ("scipy_openblas_get_num_threads64_", "openblas_get_num_threads64_",
+                     "openblas_get_num_threads"):
+            if hasattr(lib, name):
+                return int(getattr(lib, name)())
+    return None
+
+
+def _thread_report():
+    """What a worker sees: its thread variables, OpenBLAS's threads, how it was started."""
+    from aeroflutter.sweeps.workers import SINGLE_THREAD
+    return ({k: os.environ.get(k) for k in SINGLE_THREAD}, _openblas_threads(),
+            multiprocessing.current_process()._start_method if hasattr(
+                multiprocessing.current_process(), "_start_method") else None)
+
+
+def test_own_pool_workers_run_one_blas_thread(monkeypatch):
+    """The engine's pool spawns its workers with OMP/OPENBLAS/MKL_NUM_THREADS = 1 set before
+    NumPy loads: OpenBLAS in the worker runs one thread, whatever the caller's NumPy runs
+    (the caller here without the variables); an explicit setting of the caller is kept."""
+    from aeroflutter.sweeps.engine import _OwnPool
+    from aeroflutter.sweeps.workers import SINGLE_THREAD
+    for k in SINGLE_THREAD:
+        monkeypatch.delenv(k, raising=False)
+    pool = _OwnPool(1)
+    try:
+        env, blas, method = pool.submit(_thread_report).result(timeout=120)
+    finally:
+        pool.shutdown()
+    assert env == SINGLE_THREAD and method == "spawn"
+    assert blas == 1, f"the worker's OpenBLAS runs {blas} threads"
+    assert all(k not in os.environ for k in SINGLE_THREAD)     # the caller's env untouched
+    monkeypatch.setenv("OPENBLAS_NUM_THREADS", "2")
+    pool = _OwnPool(1)
+    try:
+        env, blas, _m = pool.submit(_thread_report).result(timeout=120)
+    finally:
+        pool.shutdown()
+    assert env["OPENBLAS_NUM_THREADS"] == "2" and env["OMP_NUM_THREADS"] == "1"
+    assert blas == min(2, os.cpu_count() or 1)      # OpenBLAS caps it at the cores

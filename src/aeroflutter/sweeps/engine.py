@@ -23,14 +23,14 @@ from __future__ import annotations
 import math
 import os
 import sys
-from concurrent.futures import (FIRST_COMPLETED, CancelledError, Executor, ProcessPoolExecutor,
-                                wait)
+from concurrent.futures import FIRST_COMPLETED, CancelledError, Executor, wait
 from concurrent.futures import TimeoutError as FuturesTimeout
 from dataclasses import dataclass
 
 from .inputs import Points, as_points
 from .protocol import Analysis, evaluate_row, evaluator
 from .store import Store
+from .workers import process_pool
 
 #: largest and smallest default chunk
 MAX_CHUNK = 512
@@ -98,13 +98,14 @@ def run_chunk(analysis: Analysis, rows) -> list:
 
 
 class _OwnPool:
-    """A process pool the engine owns, rebuilt when it breaks or stalls."""
+    """A process pool the engine owns (spawned single-thread workers,
+    :func:`.workers.process_pool`), rebuilt when it breaks or stalls."""
 
     def __init__(self, n: int):
         if isinstance(n, bool) or int(n) != n or int(n) < 1:
             raise ValueError(f"`executor` as a number of workers must be >= 1, got {n!r}")
         self.n = int(n)
-        self.pool = ProcessPoolExecutor(self.n)
+        self.pool = process_pool(self.n)
         self._max_workers = self.n
 
     def submit(self, *a):
@@ -116,7 +117,7 @@ class _OwnPool:
         for p in procs:        # only the pool's own worker processes
             if p.is_alive():
                 p.kill()
-        self.pool = ProcessPoolExecutor(self.n)
+        self.pool = process_pool(self.n)
 
     def shutdown(self) -> None:
         self.pool.shutdown(wait=True, cancel_futures=True)
