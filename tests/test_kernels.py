@@ -318,3 +318,94 @@ def test_cli_kernel_flag_gives_the_same_table(tmp_path):
                          timeout=300)
     assert bad.returncode == 2 and bad.stderr.strip().count("\n") == 0
     assert "--kernel" in bad.stderr
+
+
+# -- the build lock where flock is not supported (NFS) ------------------------------------
+def _no_flock(monkeypatch, code):
+    def flock(fh, op):
+        raise OSError(code, os.strerror(code))
+    monkeypatch.setattr(kernels.fcntl, "flock", flock)
+
+
+@needs_cc
+@pytest.mark.parametrize("code", ["ENOLCK", "EOPNOTSUPP"])
+def test_build_without_flock_uses_an_exclusive_lock_file(cache, monkeypatch, code):
+    """flock raising ENOLCK (NFS without a lock daemon) or EOPNOTSUPP: the build still
+    compiles, under the O_EXCL lock file, which it removes."""
+    import errno
+    _no_flock(monkeypatch, getattr(errno, code))
+    taken = []
+    real_lock = kernels._lock
+
+    def spy(fh, path):
+        held = real_lock(fh, path)
+        taken.append((held, held.exists()))
+        return held
+    monkeypatch.setattr(kernels, "_lock", spy)
+    g = kernels.kernel_function(_toy(), "compiled")
+    assert kernels.is_compiled(g) and len(taken) == 1
+    held, existed = taken[0]
+    assert held.name.endswith(".lock.excl") and existed      # the O_EXCL file was the lock
+    assert len(list(cache.glob("*.so"))) == 1 and not list(cache.glob("*.excl"))
+
+
+def test_exclusive_lock_file_waits_for_its_holder_and_breaks_a_dead_ones(tmp_path,
+                                                                         monkeypatch):
+    import errno
+    import socket
+    import threading
+    import time
+    _no_flock(monkeypatch, errno.ENOLCK)
+    path = tmp_path / "f.lock"
+    excl = tmp_path / "f.lock.excl"
+    # held by a live process of this host (this one): the waiter waits until it is released
+    excl.write_text(f"{socket.gethostname()} {os.getpid()}\n")
+    released = []
+
+    def release():
+        time.sleep(0.3)
+        released.append(time.monotonic())
+        excl.unlink()
+    th = threading.Thread(target=release)
+    th.start()
+    with open(path, "a") as fh:
+        held = kernels._lock(fh, path)
+        got = time.monotonic()
+        th.join()
+        assert released and got >= released[0] and held == excl and excl.exists()
+        kernels._unlock(fh, held)
+    assert not excl.exists()
+    # held by a process that no longer exists: broken at once
+    dead = subprocess.run([sys.executable, "-c", "import os; print(os.getpid())"],
+                          capture_output=True, text=True, check=True).stdout.strip()
+    excl.write_text(f"{socket.gethostname()} {dead}\n")
+    monkeypatch.setattr(kernels, "_NOTICED", set())
+    with open(path, "a") as fh:
+        t0 = time.monotonic()
+        held = kernels._lock(fh, path)
+        assert time.monotonic() - t0 < 5 and excl.read_text().split()[1] == str(os.getpid())
+        kernels._unlock(fh, held)
+    # held by another host, older than the stale timeout: broken by age; younger: waited for
+    excl.write_text("elsewhere.example 1\n")
+    old = time.time() - kernels.STALE_LOCK_SECONDS - 10
+    os.utime(excl, (old, old))
+    with open(path, "a") as fh:
+        held = kernels._lock(fh, path)
+        assert excl.read_text().split()[1] == str(os.getpid())
+        kernels._unlock(fh, held)
+    excl.write_text("elsewhere.example 1\n")
+    monkeypatch.setattr(kernels, "STALE_LOCK_SECONDS", 0.5)
+    with open(path, "a") as fh:
+        t0 = time.monotonic()
+        held = kernels._lock(fh, path)
+        assert time.monotonic() - t0 >= 0.4
+        kernels._unlock(fh, held)
+
+
+def test_other_flock_errors_are_not_taken_for_a_missing_lock_service(tmp_path, monkeypatch):
+    import errno
+    _no_flock(monkeypatch, errno.EBADF)
+    path = tmp_path / "f.lock"
+    with open(path, "a") as fh, pytest.raises(OSError):
+        kernels._lock(fh, path)
+    assert not (tmp_path / "f.lock.excl").exists()

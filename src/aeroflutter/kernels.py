@@ -20,21 +20,25 @@ The cache lives in ``$AEROFLUTTER_CACHE`` or ``$XDG_CACHE_HOME/aeroflutter/kerne
 the generated C source, the CasADi version, the compiler's identity (``cc --version``) and the
 flags; it is ``<name>-<key>.so`` with ``<name>-<key>.sha256`` (the digest of the library).
 Several processes may compile at once: the build holds an exclusive lock on
-``<name>-<key>.lock``, compiles into a temporary file in the cache directory and moves the
-library and then its digest into place with ``os.replace``, so a half-written library is never
+``<name>-<key>.lock`` (``flock``, or an O_EXCL lock file where the file system has
+none, e.g. NFS without a lock daemon: :func:`_lock`), compiles into a temporary file in
+the cache directory and moves the library and then its digest into place with ``os.replace``, so a half-written library is never
 loaded. An entry whose library does not match its digest (a truncated or overwritten file) or
 that ``ca.external`` cannot load is removed and rebuilt, with a one-line notice.
 """
 from __future__ import annotations
 
+import errno
 import fcntl
 import hashlib
 import os
 import shlex
 import shutil
+import socket
 import subprocess
 import sys
 import tempfile
+import time
 from pathlib import Path
 
 import casadi as ca
@@ -203,7 +207,7 @@ def _load_or_build(fun: ca.Function, source: str, key: str, cc: list) -> ca.Func
         if ext is not None:
             return ext
     with open(lock, "a") as fh:
-        fcntl.flock(fh, fcntl.LOCK_EX)      # one builder at a time; the others wait here
+        held = _lock(fh, lock)              # one builder at a time; the others wait here
         try:
             if so.exists() or meta.exists():
                 if _valid(so, meta):        # built by another process meanwhile
@@ -222,7 +226,91 @@ def _load_or_build(fun: ca.Function, source: str, key: str, cc: list) -> ca.Func
                 raise _BuildError(f"the library {so.name} just built does not load")
             return ext
         finally:
-            fcntl.flock(fh, fcntl.LOCK_UN)
+            _unlock(fh, held)
+
+
+#: errors of ``flock`` that mean "no lock service here" (NFS without lockd, some FUSE and
+#: network file systems), not "the lock is taken": then an O_EXCL lock file is used
+_NO_FLOCK = frozenset(getattr(errno, n) for n in ("ENOLCK", "EOPNOTSUPP", "ENOTSUP", "ENOSYS")
+                      if hasattr(errno, n))
+#: age [s] after which an O_EXCL lock file is taken for the leftover of a killed builder and
+#: broken: far longer than any build (model B's largest kernel: about 5 s, a minute on a
+#: loaded machine)
+STALE_LOCK_SECONDS = 600.0
+
+
+def _lock(fh, path: Path):
+    """Hold the exclusive build lock of ``path`` (``fh`` open on it); returns what
+    :func:`_unlock` releases.
+
+    ``fcntl.flock`` where the file system supports it (released by the kernel even when the
+    holder is killed). Where it raises one of :data:`_NO_FLOCK` (e.g. ENOLCK on an NFS home
+    directory without a lock daemon), the lock is the file ``<path>.excl`` created with
+    O_CREAT | O_EXCL (atomic on local file systems and NFSv3+), holding the owner's host and
+    pid; a waiter polls for it and breaks it when its owner is a process of this host that no
+    longer exists, or when it is older than :data:`STALE_LOCK_SECONDS` (a killed builder's
+    on another host). A lock broken in a race costs at worst a duplicate build, never a wrong
+    library: every build goes to its own temporary directory and is moved into place
+    atomically, and a library is loaded only when it matches its digest.
+    An O_EXCL lock that cannot be created (a read-only cache) is a :class:`_BuildError`."""
+    try:
+        fcntl.flock(fh, fcntl.LOCK_EX)
+        return None
+    except OSError as exc:
+        if exc.errno not in _NO_FLOCK:
+            raise
+    excl = path.with_name(path.name + ".excl")
+    owner = f"{socket.gethostname()} {os.getpid()}\n".encode()
+    while True:
+        try:
+            fd = os.open(excl, os.O_CREAT | os.O_EXCL | os.O_WRONLY, 0o644)
+        except FileExistsError:
+            try:
+                age = time.time() - excl.stat().st_mtime
+            except FileNotFoundError:
+                continue                    # released meanwhile: try again at once
+            if age > STALE_LOCK_SECONDS or _owner_gone(excl):
+                notice(f"stale-{excl.name}", f"stale kernel cache lock {excl.name} "
+                                             f"({age:.0f} s old, owner gone) broken")
+                excl.unlink(missing_ok=True)
+                continue
+            time.sleep(0.05)
+            continue
+        except OSError as exc:
+            raise _BuildError(f"cannot lock the cache entry {excl.name}: "
+                              f"{exc.strerror}") from None
+        try:
+            os.write(fd, owner)
+        finally:
+            os.close(fd)
+        return excl
+
+
+def _owner_gone(excl: Path) -> bool:
+    """Whether the O_EXCL lock ``excl`` was taken by a process of this host that no longer
+    exists (a lock of another host is only broken by age)."""
+    try:
+        host, pid = excl.read_text().split()
+        pid = int(pid)
+    except (OSError, ValueError):
+        return False                        # being written, or gone: not judged here
+    if host != socket.gethostname():
+        return False
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return True
+    except OSError:                         # alive, another user's
+        return False
+    return False
+
+
+def _unlock(fh, held) -> None:
+    """Release what :func:`_lock` returned."""
+    if held is None:
+        fcntl.flock(fh, fcntl.LOCK_UN)
+    else:
+        held.unlink(missing_ok=True)
 
 
 def _build(source: str, so: Path, meta: Path, cc: list, root: Path) -> None:
