@@ -23,8 +23,9 @@ Several processes may compile at once: the build holds an exclusive lock on
 ``<name>-<key>.lock`` (``flock``, or an O_EXCL lock file where the file system has
 none, e.g. NFS without a lock daemon: :func:`_lock`), compiles into a temporary file in
 the cache directory and moves the library and then its digest into place with
-``os.replace``, so a half-written library is never loaded. An entry whose library does not match its digest (a truncated or overwritten file) or
-that ``ca.external`` cannot load is removed and rebuilt, with a one-line notice.
+``os.replace``, so a half-written library is never loaded. An entry whose library does not
+match its digest (a truncated or overwritten file) or that ``ca.external`` cannot load is
+removed and rebuilt, with a one-line notice.
 """
 from __future__ import annotations
 
