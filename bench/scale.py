@@ -8,8 +8,9 @@ process pool and on a Dask LocalCluster of 2 workers (1 thread each), on
 
 Points per second on each executor and the parallel efficiency t_serial / (2 t_parallel)
 of the same rows in the same run (each executor run twice, in the order serial, pool, dask,
-dask, pool, serial, and the faster run kept; the 1-minute load average at the start and
-the end is recorded: the machine may be shared); the rows of every executor are checked
+dask, pool, serial, and the faster run kept; at the full size once each, serial, pool,
+dask: :data:`SIZES`; the 1-minute load average at the start and the end is recorded: the
+machine may be shared); the rows of every executor are checked
 identical. At ``--scale-size small`` (the default of a quick run) or ``medium`` (100 x 100,
 10^3 samples) the job is a slice of the full one and ``uncertainty_1e4_seconds`` is
 extrapolated from the measured rate of the fastest executor
@@ -32,9 +33,11 @@ from pathlib import Path
 
 SINGLE_THREAD = {"OMP_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1", "MKL_NUM_THREADS": "1"}
 
-SIZES = {"full": {"region": 200, "samples": 10_000},
-         "medium": {"region": 100, "samples": 1000},
-         "small": {"region": 40, "samples": 120}}
+#: rounds: each executor is run this many times (serial, pool, dask, then reversed) and its
+#: faster run kept; the full size runs once each (one round is about half an hour here)
+SIZES = {"full": {"region": 200, "samples": 10_000, "rounds": 1},
+         "medium": {"region": 100, "samples": 1000, "rounds": 2},
+         "small": {"region": 40, "samples": 120, "rounds": 2}}
 CASE = (10.0, 0.3, 0.6)      # theta0 [deg], M, omega_bar of the uncertainty study
 
 
@@ -66,12 +69,14 @@ def bench_scale(results, size="small"):
         executors = {"serial": None, "pool": 2, "dask": client.get_executor()}
         # serial, pool, dask, dask, pool, serial: the best of the two runs of each executor
         # cancels a load that drifts linearly over the run (the machine is shared)
-        for tag in ("serial", "pool", "dask", "dask", "pool", "serial"):
+        order = ("serial", "pool", "dask", "dask", "pool", "serial")[:3 * SIZES[size]["rounds"]]
+        for tag in order:
             ex = executors[tag]
             t_r, r = _timed(lambda: af.sweep(fp, grid, executor=ex, progress=False))
             t_u, u = _timed(lambda: uncertainty_study(*CASE, n_unc, seed=0, executor=ex))
             print(f"  {tag:<7} region map {t_r:8.2f} s ({grid.size / t_r:8.1f} points/s), "
-                  f"uncertainty {t_u:8.2f} s ({n_unc / t_u:6.2f} samples/s)", flush=True)
+                  f"uncertainty {t_u:8.2f} s ({n_unc / t_u:6.2f} samples/s); load average "
+                  f"{os.getloadavg()[0]:.1f}", flush=True)
             if tag in runs:
                 old = runs[tag]
                 t_r, r = (t_r, r) if t_r < old[0] else old[:2]
@@ -81,6 +86,7 @@ def bench_scale(results, size="small"):
         client.close()
         cluster.close()
     results["scale_load_average"] = [round(load0, 2), round(os.getloadavg()[0], 2)]
+    results["scale_rounds"] = SIZES[size]["rounds"]
     same = all(runs[k][1].rows == runs["serial"][1].rows and
                runs[k][3].samples == runs["serial"][3].samples for k in ("pool", "dask"))
     t_rs, _r, t_us, u = runs["serial"]

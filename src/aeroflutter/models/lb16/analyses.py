@@ -91,7 +91,7 @@ class FixedPointAnalysis(_LBAnalysis):
             out = {"status": fp.status, "message": fp.message}
             if fp.status == "no-root":
                 return out
-            st = model.stability(fp)
+            st = model.stability(fp, other_branch=False)   # its outputs: the frozen side
             return {**out, "theta_deg": fp.theta_deg, "region": fp.region,
                     "x9_minus_CN1": fp.x9_minus_CN1, "x13_minus_alpha1": fp.x13_minus_alpha1,
                     "max_real_full": st.eigenvalues_full.real.max(),

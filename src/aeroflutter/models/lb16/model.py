@@ -58,6 +58,39 @@ def _fro(a) -> float:
         np.linalg.norm(a / big))
 
 
+def _ggev(A, B):
+    """(lambda, VL, VR) of A v = lambda B v by LAPACK's dggev, the routine (and workspace)
+    ``scipy.linalg.eig(A, B, left=True, right=True)`` calls, so the same eigenvalues bit for
+    bit; the eigenvectors in LAPACK's packed real form (:func:`_eigvec`), unnormalised:
+    scipy's conversion and normalisation of all 2n of them cost three times the QZ itself
+    on these 16 x 16 pencils, and the bound needs one pair (and is scale-free in it)."""
+    ggev = scipy.linalg.get_lapack_funcs("ggev", (A, B))
+    lwork = int(ggev(A, B, lwork=-1)[-2][0].real)
+    alphar, alphai, beta, vl, vr, _work, info = ggev(A, B, 1, 1, lwork, 0, 0)
+    if info != 0:
+        raise np.linalg.LinAlgError(f"generalized eig algorithm (ggev) did not converge "
+                                    f"(info {info})")
+    alpha = alphar + 1j * alphai
+    # as scipy: lambda = alpha / beta; beta = 0 is an infinite eigenvalue (NaN if alpha = 0)
+    lam = np.empty_like(alpha)
+    nonzero = beta != 0
+    lam[nonzero] = alpha[nonzero] / beta[nonzero]
+    lam[~nonzero & (alpha != 0)] = np.inf
+    lam[~nonzero & (alpha == 0)] = complex(np.nan, np.nan)
+    return lam, vl, vr
+
+
+def _eigvec(V, lam, k) -> np.ndarray:
+    """Eigenvector ``k`` from LAPACK's packed real form: of a complex pair j, j + 1 (Im > 0
+    first), v_j = V[:, j] + i V[:, j + 1] and v_{j+1} = V[:, j] - i V[:, j + 1]."""
+    im = lam[k].imag
+    if im > 0:
+        return V[:, k] + 1j * V[:, k + 1]
+    if im < 0:
+        return V[:, k - 1] - 1j * V[:, k]
+    return V[:, k].astype(complex)
+
+
 def _eig_with_bound(A, B):
     """Eigenvalues of A v = lambda B v (B None: the identity) and the rounding bound on the
     real part of the rightmost one [1/S].
@@ -72,12 +105,12 @@ def _eig_with_bound(A, B):
     _, (d, _perm) = scipy.linalg.matrix_balance(np.abs(A) + np.abs(Bm), permute=False,
                                                 separate=True)
     A, Bm = A * d[None, :] / d[:, None], Bm * d[None, :] / d[:, None]
-    lam, left, right = scipy.linalg.eig(A, Bm, left=True, right=True)
+    lam, left, right = _ggev(A, Bm)
     finite = np.isfinite(lam)
     if not finite.any():
         return lam, math.inf
     k = int(np.flatnonzero(finite)[np.argmax(lam[finite].real)])
-    x, y = right[:, k], left[:, k]
+    x, y = _eigvec(right, lam, k), _eigvec(left, lam, k)
     denom = abs(np.vdot(y, Bm @ x))
     scale = _fro(A) + abs(lam[k]) * _fro(Bm)
     cond = (scale * np.linalg.norm(x) * np.linalg.norm(y) / denom if denom > 0
@@ -313,12 +346,16 @@ class LB16:
                 "D_f": np.asarray(full["jac_f_xdot"]),
                 "J_f": np.asarray(expl["jac_xdot_x"])}
 
-    def stability(self, fp: FixedPoint) -> Stability:
+    def stability(self, fp: FixedPoint, *, other_branch: bool = True) -> Stability:
         """Eigenvalues of the full and simplified systems at ``fp`` (switches frozen).
 
         A verdict is "stable" or "unstable" only when max Re(lambda) is farther from 0 than
         the rounding bound of that eigenvalue (:func:`_eig_with_bound`: n eps times its condition
-        number); else it is "marginal within rounding" and the status says so."""
+        number); else it is "marginal within rounding" and the status says so.
+
+        ``other_branch``: at the x_hat tie (every fixed point, spec item 11) also the critical
+        eigenvalues of the other one-sided Jacobian (``critical_*_other_branch``); False
+        leaves them None and halves the cost (a sweep that reports only the frozen side)."""
         if fp.status not in ("converged", "near-boundary"):
             raise ValueError(f"`fp` is not a fixed point (status {fp.status}): {fp.message}")
         lam_f, lam_s, status, msg, tol_f, tol_s = self._eigenvalues(fp, fp.switches)
@@ -341,7 +378,7 @@ class LB16:
                     f"(bounds {tol_f:.1e}, {tol_s:.1e} 1/S): stability is not decided")
         other_f = other_s = None
         x = fp.state
-        if x[X10] == x[X12]:
+        if other_branch and x[X10] == x[X12]:
             # every fixed point sits on the x_hat switching surface x10 = x12 (spec item 11):
             # the frozen Jacobian is one of two one-sided ones; report the other side too
             flipped = fp.switches.copy()
