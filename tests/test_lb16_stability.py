@@ -416,3 +416,32 @@ def test_review_fixes_statuses_and_other_branch():
             m.simulate(fp, **kw)
     with pytest.raises(ValueError, match="`boundary_tol`"):
         m.find_fixed_point(boundary_tol=float("nan"))
+
+
+@pytest.mark.parametrize("mu", [2.0, 20.0, 90.0])
+def test_direct_ggev_gives_scipys_eigenvalues_and_the_rightmost_eigenvectors(mu):
+    """The rounding bound's QZ (``_ggev``, dggev called directly) returns exactly the
+    eigenvalues of ``scipy.linalg.eig(A, B)``, and the unpacked vectors of the rightmost one
+    are its right and left eigenvectors (residuals at rounding level)."""
+    from aeroflutter.models.lb16.model import _eigvec, _ggev
+    m = _model(mu=mu)
+    J = m.jacobians(m.find_fixed_point())
+    for A, B in ((J["J_s"], np.eye(16)), (J["A_f"], np.eye(16) - J["D_f"])):
+        lam, vl, vr = _ggev(A, B)
+        np.testing.assert_array_equal(lam, scipy.linalg.eig(A, B, right=False))
+        k = int(np.argmax(lam.real))
+        x, y = _eigvec(vr, lam, k), _eigvec(vl, lam, k)
+        scale = np.linalg.norm(A) + abs(lam[k]) * np.linalg.norm(B)
+        assert np.linalg.norm(A @ x - lam[k] * B @ x) <= 1e-12 * scale * np.linalg.norm(x)
+        assert np.linalg.norm(y.conj() @ A - lam[k] * y.conj() @ B) <= \
+            1e-12 * scale * np.linalg.norm(y)
+
+
+def test_stability_without_the_other_branch_has_the_same_frozen_side(default):
+    m, fp, both, _J = default
+    one = m.stability(fp, other_branch=False)
+    assert both.critical_full_other_branch is not None
+    assert one.critical_full_other_branch is None and one.critical_simplified_other_branch is None
+    np.testing.assert_array_equal(one.eigenvalues_full, both.eigenvalues_full)
+    np.testing.assert_array_equal(one.eigenvalues_simplified, both.eigenvalues_simplified)
+    assert one.status == both.status
