@@ -463,7 +463,7 @@ def bench_jax(results):
         print(f"benchmark: JAX rows skipped ({exc}; pip install -e '.[bench]')", flush=True)
         return
     from aeroflutter import LB16, kernels
-    from aeroflutter.casadi_buffers import BufferedFunction
+    from aeroflutter.casadi_buffers import BatchedFunction, BufferedFunction
     from aeroflutter.models.lb16.branch import LB16Hopf
     from aeroflutter.models.lb16.hopf import find_hopf_points
     from aeroflutter.solvers.bifurcation import locate_hopf
@@ -518,25 +518,37 @@ def bench_jax(results):
                     2000, 10),
          "J": turns(lambda: our_J(x_hopf, p_hopf), lambda: jJ(xj, pj).block_until_ready(),
                     2000, 10)}
-    batch_rate = 0.0
+    # batched: ours through BatchedFunction (CasADi's map over the compiled kernel into
+    # reused output buffers), one thread as JAX's CPU vmap (XLA runs it in one thread); the
+    # same in 2 threads (CasADi's thread map) for the record, not in the JAX ratios. Each
+    # side gets its inputs in its own layout before the timing (JAX: device_put; ours:
+    # Fortran order, each point's values contiguous)
+    batch_rate, batch_rate_2 = 0.0, 0.0
+    ours_1 = BatchedFunction(fj, "compiled")
+    ours_2 = BatchedFunction(fj, "compiled", threads=2)
     for n, key in ((10_000, "1e4"), (100_000, "1e5")):
         X = x_hopf[:, None] + 0.01 * rng.standard_normal((16, n))
         X[[9, 11]] = np.abs(X[[9, 11]])
         P = np.repeat(p_hopf[:, None], n, axis=1)
-        ours_map = BufferedFunction(fj.map(n), "compiled")
-        Fo, Jo = ours_map(X, P)
+        Xf, Pf = np.asfortranarray(X), np.asfortranarray(P)
         Xj, Pj = jax.device_put(X), jax.device_put(P)
         Fj, Jj = (np.asarray(a) for a in jbatch(Xj, Pj))
         k = n // 2
-        dF = np.abs(Fo[:, k] - Fj[k]).max() / max(1.0, np.abs(Fo[:, k]).max())
-        dJ = np.abs(Jo[:, 16 * k:16 * k + 16] - Jj[k]).max() / max(1.0, np.abs(Jj[k]).max())
-        if not max(dF, dJ) <= JAX_CHECK_RTOL:
-            raise RuntimeError(f"batched f + J differ from JAX by {max(dF, dJ):.2e}")
-        t_o, t_j = turns(lambda: ours_map(X, P),
-                         lambda: [a.block_until_ready() for a in jbatch(Xj, Pj)], 1,
-                         20 if n <= 10_000 else 6)
+        for ours_map in (ours_1, ours_2):
+            Fo, Jo = ours_map(Xf, Pf)
+            dF = np.abs(Fo[:, k] - Fj[k]).max() / max(1.0, np.abs(Fo[:, k]).max())
+            dJ = np.abs(Jo[:, 16 * k:16 * k + 16] - Jj[k]).max() / max(1.0,
+                                                                        np.abs(Jj[k]).max())
+            if not max(dF, dJ) <= JAX_CHECK_RTOL:
+                raise RuntimeError(f"batched f + J differ from JAX by {max(dF, dJ):.2e}")
+        rounds = 20 if n <= 10_000 else 6
+        t_o, t_j = turns(lambda: ours_1(Xf, Pf),
+                         lambda: [a.block_until_ready() for a in jbatch(Xj, Pj)], 1, rounds)
+        t_o2 = min(_best(lambda: ours_2(Xf, Pf), 1)[0] for _ in range(rounds))
         t[f"batch_{key}"] = (t_o, t_j)
+        results[f"ours_fj_batch_{key}_threads2_seconds"] = t_o2
         batch_rate = max(batch_rate, n / t_o)
+        batch_rate_2 = max(batch_rate_2, n / t_o2)
 
     # warm Hopf point from the detector's bracket: Newton from its lower end
     lo = fl.mu_bracket[0]
@@ -590,6 +602,7 @@ def bench_jax(results):
         results[key.replace("vs_jax_", "jax_") + "_seconds"] = theirs
         results[key.replace("vs_jax_", "ours_") + "_seconds"] = ours
     results["fj_batch_points_per_second"] = batch_rate
+    results["fj_batch_points_per_second_threads2"] = batch_rate_2
     results["ours_hopf_point_warm_default_seconds"] = t_hp_default
     results["ours_cold_hopf_empty_kernel_cache_seconds"] = cold_o_cc
     results["ours_cold_hopf_vm_seconds"] = cold_o_vm
@@ -606,8 +619,9 @@ def bench_jax(results):
         unit, scale = ("us", 1e6) if ours < 1e-3 else ("ms", 1e3)
         print(f"vs JAX: {label:26s} ours {ours * scale:9.2f} {unit}, JAX {theirs * scale:9.2f} "
               f"{unit}: JAX/ours {theirs / ours:6.2f}x (target >= 2x: {theirs / ours >= 2})")
-    print(f"vs JAX: f + J batched {batch_rate:.3g} points/s (target >= 1e6: "
-          f"{batch_rate >= 1e6}); agreement {worst:.1e}; Hopf mu {hp['mu']:.12f} "
+    print(f"vs JAX: f + J batched {batch_rate:.3g} points/s in one thread (target >= 1e6: "
+          f"{batch_rate >= 1e6}), {batch_rate_2:.3g} in 2 threads; agreement {worst:.1e}; "
+          f"Hopf mu {hp['mu']:.12f} "
           f"({hp.iterations} vs {int(itj)} Newton steps, mu rel diff {mu_rel:.1e}); "
           f"cold with an empty kernel cache {cold_o_cc:.2f} s "
           f"(JAX/ours {cold_j / cold_o_cc:.2f}x), on the VM {cold_o_vm:.2f} s; "

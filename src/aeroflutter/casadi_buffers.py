@@ -109,3 +109,112 @@ class BufferedFunction:
         self._eval()
         return tuple(o.reshape(c, r).T if c > 1 else o.reshape(r, 1)
                      for o, (r, c) in zip(outs, self.out_shapes))
+
+
+#: mapped sizes a :class:`BatchedFunction` keeps (its map and buffers) at once
+_BATCH_SIZES_KEPT = 4
+
+
+class BatchedFunction:
+    """A one-point CasADi function evaluated at many points per call: CasADi's ``map`` (its
+    C loop over the kernel, no Python per point) into output arrays that are reused.
+
+    Parameters
+    ----------
+    fun : the one-point ca.Function (dense inputs and outputs).
+    kernel : its kernel path (:func:`aeroflutter.kernels.kernel_function`; compiled on the
+        first call, once for every number of points: the maps are built over the kernel).
+    shared : indices of the inputs that are the same at every point (e.g. a parameter
+        vector): given once with their one-point size (repeated into the evaluator's input
+        buffer when the value differs from the last call's; the caller builds no N-column
+        copy).
+    threads : 1 (default): the points are evaluated in order in this thread; k > 1: by
+        CasADi's ``map(..., "thread")`` in k OS threads of chunks of points (each point is
+        independent: the same results bit for bit; the machine must have the cores free).
+
+    ``batch(*inputs)`` takes each varying input as an array (size, N) (column j: point j;
+    any array whose column-major layout is that, e.g. a matrix input flattened; read in
+    place when it is Fortran-ordered, else copied into a buffer of the evaluator), each
+    shared one with its one-point size, and returns one array per output of CasADi's map shape
+    (rows, cols * N), the points side by side. **The arrays returned are the evaluator's own
+    and are overwritten by its next call with the same N**: copy what you keep. Reusing them
+    is the point: fresh output memory costs its first touch (page faults and zeroing), which
+    at 10^4 points of model B's f + J (22 MB) was about a quarter of the whole call. The
+    maps and buffers of the last few N are kept (:data:`_BATCH_SIZES_KEPT`).
+    """
+
+    def __init__(self, fun: ca.Function, kernel=None, *, shared=(), threads: int = 1):
+        if isinstance(threads, bool) or int(threads) != threads or threads < 1:
+            raise ValueError(f"`threads` must be an integer >= 1, got {threads!r}")
+        shared = tuple(sorted({int(i) for i in shared}))
+        if any(not 0 <= i < fun.n_in() for i in shared):
+            raise ValueError(f"`shared` must index the {fun.n_in()} inputs of "
+                             f"{fun.name()!r}, got {shared}")
+        self.one = BufferedFunction(fun, kernel)      # checks dense inputs and outputs
+        self.shared, self.threads = shared, int(threads)
+        self._sizes: dict = {}
+
+    def _mapped(self, n: int):
+        got = self._sizes.pop(n, None)
+        if got is None:
+            fun = self.one.fun                         # the kernel (compiled on first use)
+            # the plain Map / ThreadMap node (the forms with non-repeated inputs wrap it in an
+            # MX function that copies every output once more: 2.5x slower here), so a shared
+            # input is repeated into the input buffer, only when its value changes
+            m = fun.map(n, "serial") if self.threads == 1 else fun.map(n, "thread",
+                                                                        self.threads)
+            buf, ev = m.buffer()
+            ins = [np.zeros(k * n) for k in self.one.in_sizes]
+            outs = [np.zeros(r * c * n) for r, c in self.one.out_shapes]
+            for i, a in enumerate(ins):
+                buf.set_arg(i, memoryview(a))
+            for i, a in enumerate(outs):
+                buf.set_res(i, memoryview(a))
+            views = tuple(o.reshape(c * n, r).T for o, (r, c) in zip(outs, self.one.out_shapes))
+            got = (m, buf, ev, ins, views, {})
+            while len(self._sizes) >= _BATCH_SIZES_KEPT:
+                self._sizes.pop(next(iter(self._sizes)))
+        self._sizes[n] = got                           # most recently used last
+        return got
+
+    def __call__(self, *args):
+        one = self.one
+        if len(args) != len(one.in_sizes):
+            raise ValueError(f"{one.source.name()} takes {len(one.in_sizes)} inputs, "
+                             f"got {len(args)}")
+        arrays = [np.asarray(a, dtype=float) for a in args]
+        n = None
+        for i, (a, k) in enumerate(zip(arrays, one.in_sizes)):
+            if i in self.shared:
+                if a.size != k:
+                    raise ValueError(f"shared input {one.source.name_in(i)!r} of "
+                                     f"{one.source.name()!r} needs {k} values, got {a.size}")
+                continue
+            if a.size % k or a.size == 0 or (n is not None and a.size != k * n):
+                raise ValueError(f"input {one.source.name_in(i)!r} of {one.source.name()!r} "
+                                 f"needs {k} values per point"
+                                 + ("" if n is None else f" at {n} points") +
+                                 f", got {a.size}")
+            n = a.size // k
+        if n is None:
+            raise ValueError(f"{one.source.name()}: every input is shared; give at least one "
+                             f"per point")
+        _m, buf, ev, ins, views, last = self._mapped(n)
+        keep = []
+        for i, (a, dest, k) in enumerate(zip(arrays, ins, one.in_sizes)):
+            if i in self.shared:
+                a = a.reshape(-1, order="F")
+                if i not in last or not np.array_equal(last[i], a):
+                    np.copyto(dest.reshape(k, n, order="F"), a[:, None])
+                    last[i] = a.copy()
+                continue
+            if a.flags.f_contiguous:
+                # already column-major (point j's values contiguous): read in place
+                flat = a.reshape(-1, order="F")
+                keep.append(flat)
+                buf.set_arg(i, memoryview(flat))
+                continue
+            np.copyto(dest.reshape(a.shape, order="F") if a.ndim > 1 else dest, a)
+            buf.set_arg(i, memoryview(dest))
+        ev()
+        return views
