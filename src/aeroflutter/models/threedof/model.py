@@ -26,7 +26,8 @@ from functools import cached_property
 import casadi as ca
 import numpy as np
 
-from ...kernels import check_kernel, kernel_function
+from ...casadi_buffers import BatchedFunction
+from ...kernels import check_kernel
 from ...loader import load_model
 from ...results import BoundarySearch, EigenSweep, Trajectory
 from ...solvers.boundaries import find_boundaries
@@ -422,11 +423,18 @@ class ThreeDof:
         if not np.all(np.isfinite(speeds)):
             raise ValueError("the speeds `v` must be finite")
         n2 = 2 * len(self.keep)
-        fn = kernel_function(self.state_matrix_function, self.kernel).map(len(speeds), "serial")
-        out = fn(v=speeds[None, :], p=np.repeat(self._p[:, None], len(speeds), axis=1),
-                 o=np.repeat(self._o[:, None], len(speeds), axis=1))["A"]
-        flat = np.asarray(out, dtype=float)  # (n2, n2 * N), blocks side by side
-        return flat.reshape(n2, len(speeds), n2).transpose(1, 0, 2)
+        (flat,) = self._state_matrix_batch(speeds, self._p, self._o)  # (n2, n2 N), side by side
+        # a copy: the batch's output buffer is reused by its next call
+        return np.ascontiguousarray(flat.reshape(n2, len(speeds), n2).transpose(1, 0, 2))
+
+    @cached_property
+    def _state_matrix_batch(self) -> BatchedFunction:
+        """A(v) at many speeds per call (p and o shared), dense."""
+        f = self.state_matrix_function
+        ins = f.sx_in()
+        dense = ca.Function(f"{f.name()}_dense", ins, [ca.densify(f.call(ins)[0])],
+                            list(f.name_in()), list(f.name_out()))
+        return BatchedFunction(dense, self.kernel, shared=[1, 2])
 
     # -- analyses -----------------------------------------------------------------------------
     def eigenvalues(self, speeds) -> EigenSweep:
