@@ -17,7 +17,7 @@ import casadi as ca
 import numpy as np
 from scipy.optimize import brentq
 
-from ...casadi_buffers import BufferedFunction
+from ...casadi_buffers import BatchedFunction, BufferedFunction
 from ...kernels import check_kernel, kernel_function
 from .layout import X9, X13
 
@@ -107,11 +107,12 @@ class StaticEquilibrium:
         self.residual = generated.function("lb16_static_residual")
         self.state_fun = generated.function("lb16_fixed_point_state")
         self.o = np.asarray(o, float).ravel()
-        self._one = self._mapped(1)
-        self._o_cols: dict = {}
+        self._one, self._batch = self._functions()
 
-    def _mapped(self, n: int) -> BufferedFunction:
-        key = (id(self.residual), n, self.kernel)
+    def _functions(self) -> tuple:
+        """(one point, many points with p and o shared) of (R, dR/dtheta), cached per process
+        (every fixed point of a sweep builds its own model)."""
+        key = (id(self.residual), self.kernel)
         if key not in _MAPS:
             th, pp, oo = (ca.SX.sym("theta"), ca.SX.sym("p", self.residual.size1_in(1)),
                           ca.SX.sym("o", self.residual.size1_in(2)))
@@ -119,18 +120,15 @@ class StaticEquilibrium:
             one = ca.Function("lb16_R", [th, pp, oo], [R, dR], ["theta", "p", "o"],
                               ["R", "dR"])
             one = kernel_function(one, self.kernel)   # the map loops over the compiled one
-            _MAPS[key] = (self.residual, BufferedFunction(one if n == 1 else one.map(n),
-                                                          self.kernel))
-        return _MAPS[key][1]
+            _MAPS[key] = (self.residual, BufferedFunction(one, self.kernel),
+                          BatchedFunction(one, self.kernel, shared=[1, 2]))
+        return _MAPS[key][1:]
 
     def values(self, theta, p) -> np.ndarray:
         """R at every angle of ``theta`` [rad] (one mapped call)."""
         theta = np.asarray(theta, float).ravel()
-        n = theta.size
-        if n not in self._o_cols:
-            self._o_cols[n] = np.repeat(self.o[:, None], n, axis=1)
-        p = np.repeat(np.asarray(p, float).ravel()[:, None], n, axis=1)
-        return self._mapped(n)(theta, p, self._o_cols[n])[0].ravel()
+        # a copy: the batch's output buffer is reused by its next call
+        return self._batch(theta, p, self.o)[0].ravel().copy()
 
     def at(self, theta: float, p) -> tuple[float, float]:
         """(R, dR/dtheta) at one angle [rad]."""
