@@ -47,7 +47,7 @@ import casadi as ca
 import numpy as np
 import scipy.linalg
 
-from ...casadi_buffers import BufferedFunction
+from ...casadi_buffers import BatchedFunction, BufferedFunction
 from ...kernels import check_kernel, kernel_function
 from ...solvers.bifurcation import HopfProblem
 from .fixed_points import (default_bracket_deg, margins, nearest, newton_converged, newton_expr,
@@ -293,13 +293,14 @@ class _Structure:
         self.fast_step()
         return self._root_fun
 
-    def fast_map(self, n: int) -> BufferedFunction:
-        """The compiled fast step mapped over ``n`` independent points (one guess each)."""
-        key = -int(n)
-        if key not in self._fast:
+    def fast_map(self) -> BatchedFunction:
+        """The compiled fast step at many independent points per call (one guess and one
+        ``lam`` column each, ``p_model`` shared); its outputs are reused buffers (copy what
+        is kept)."""
+        if "map" not in self._fast:
             self.fast_step()
-            self._fast[key] = BufferedFunction(self._fast_fun.map(int(n)), self.kernel)
-        return self._fast[key]
+            self._fast["map"] = BatchedFunction(self._fast_fun, self.kernel, shared=[2])
+        return self._fast["map"]
 
 
 _STRUCTURES: dict = {}
@@ -774,9 +775,8 @@ class _FastTracker(_Tracker):
         n = 1 << max(2, (len(todo) - 1).bit_length())        # a few compiled sizes
         cols = todo + [todo[-1]] * (n - len(todo))
         us = [v for v, _ in cols]
-        th, _R, step, P, X, SW, J = self.setup._st.fast_map(n)(
-            np.array([r for _, r in cols]), self._lam(us),
-            np.repeat(self.setup._data[:, None], n, axis=1))
+        th, _R, step, P, X, SW, J = self.setup._st.fast_map()(
+            np.array([r for _, r in cols]), self._lam(us), self.setup._data)
         th, step = th.ravel(), step.ravel()
         m = len(todo)
         J = J[:, :m].T.reshape(m, N_STATES, N_STATES).transpose(0, 2, 1)
@@ -786,7 +786,9 @@ class _FastTracker(_Tracker):
         lam = np.linalg.eigvals(J[good]) if good else ()
         for i, k in enumerate(good):
             v = todo[k][0]
-            self._store(v, self._point(v, float(th[k]), P[:, k], X[:, k], SW[:, k]), lam[i])
+            # copies: the map's output buffers are reused by its next call
+            self._store(v, self._point(v, float(th[k]), P[:, k].copy(), X[:, k].copy(),
+                                       SW[:, k].copy()), lam[i])
         for v, r in todo:
             if v not in self.points:
                 self._one(v, r)
