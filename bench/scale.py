@@ -17,10 +17,10 @@ extrapolated from the measured rate of the fastest executor
 (``uncertainty_1e4_seconds_basis`` says so).
 
 The group runs in its own interpreter (:func:`run_isolated`) with one BLAS/OpenMP thread
-per process (``OMP_NUM_THREADS`` = ``OPENBLAS_NUM_THREADS`` = ``MKL_NUM_THREADS`` = 1), as
-Dask's workers have: otherwise the serial run and the pool's workers each start a BLAS
-thread per core, which on 2 shared cores oversubscribes them and makes the comparison
-one of thread contention rather than of executors.
+(``OMP_NUM_THREADS`` = ``OPENBLAS_NUM_THREADS`` = ``MKL_NUM_THREADS`` = 1), as Dask's
+workers and the engine's own pool workers (:mod:`aeroflutter.sweeps.workers`) have:
+otherwise the serial run starts a BLAS thread per core, which on 2 shared cores makes the
+comparison one of thread contention rather than of executors.
 """
 from __future__ import annotations
 
