@@ -140,7 +140,8 @@ class BatchedFunction:
     and are overwritten by its next call with the same N**: copy what you keep. Reusing them
     is the point: fresh output memory costs its first touch (page faults and zeroing), which
     at 10^4 points of model B's f + J (22 MB) was about a quarter of the whole call. The
-    maps and buffers of the last few N are kept (:data:`_BATCH_SIZES_KEPT`).
+    maps and buffers of the last few N are kept (:data:`_BATCH_SIZES_KEPT`). As a
+    :class:`BufferedFunction`, an evaluator is state (its buffers): one per thread.
     """
 
     def __init__(self, fun: ca.Function, kernel=None, *, shared=(), threads: int = 1):
