@@ -35,7 +35,7 @@ audit: venv
 	$(PY) -m derivations.audit --out build
 
 # the size of the scale group (bench/scale.py): small by default (a minute or two); `make
-# bench SCALE=full` for the 200 x 200 region map and 10^4 samples (about 40 min on 2 cores)
+# bench SCALE=full` for the 200 x 200 region map and 10^4 samples (12 to 30 min on 2 cores)
 SCALE ?= small
 bench: venv
 	$(PY) -m pip install --quiet -e '.[bench]' || echo "bench: the bench extra (jax) is not installed: its rows are skipped"

@@ -863,7 +863,7 @@ def main(argv=None):
     parser.add_argument("--scale-size", choices=("small", "medium", "full"), default="small",
                         help="size of the scale group: small (a 40 x 40 region map, 120 "
                              "uncertainty samples), medium (100 x 100, 10^3) or full "
-                             "(200 x 200, 10^4, one round: about 40 min on 2 cores)")
+                             "(200 x 200, 10^4, one round: 12 to 30 min on 2 cores)")
     args = parser.parse_args(argv)
     blas = {"bench_openblas_threads": os.environ["OPENBLAS_NUM_THREADS"]}
     if args.only:

@@ -34,7 +34,7 @@ from pathlib import Path
 SINGLE_THREAD = {"OMP_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1", "MKL_NUM_THREADS": "1"}
 
 #: rounds: each executor is run this many times (serial, pool, dask, then reversed) and its
-#: faster run kept; the full size runs once each (one round is about half an hour here)
+#: faster run kept; the full size runs once each (one round takes 12 to 30 min here)
 SIZES = {"full": {"region": 200, "samples": 10_000, "rounds": 1},
          "medium": {"region": 100, "samples": 1000, "rounds": 2},
          "small": {"region": 40, "samples": 120, "rounds": 2}}
