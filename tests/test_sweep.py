@@ -412,3 +412,41 @@ def test_own_pool_workers_run_one_blas_thread(monkeypatch):
         pool.shutdown()
     assert env["OPENBLAS_NUM_THREADS"] == "2" and env["OMP_NUM_THREADS"] == "1"
     assert blas == min(2, os.cpu_count() or 1)      # OpenBLAS caps it at the cores
+
+
+_MAIN_ANALYSIS = """
+from dataclasses import dataclass
+from aeroflutter.sweeps import Analysis, Grid, sweep
+
+@dataclass(frozen=True)
+class Square(Analysis):
+    name = "square"
+    inputs = ("x",)
+    outputs = (("y", "float"),)
+    def build(self):
+        return lambda row: {"y": row["x"] ** 2, "status": "ok", "message": ""}
+
+try:
+    sweep(Square(), Grid(["x=0:3:4"]), executor=2, progress=False)
+except ValueError as exc:
+    print("ValueError:", exc)
+"""
+
+
+@pytest.mark.parametrize("how", ["-c", "-"])
+def test_own_pool_refuses_what_spawned_workers_cannot_import(how):
+    """An analysis class of an interactive session (``python -c``: no main file) or a
+    script read from stdin: a ValueError naming why, before any worker starts (not a
+    broken pool and retries)."""
+    import subprocess
+    import sys
+    argv = [sys.executable, "-c", _MAIN_ANALYSIS] if how == "-c" else [sys.executable, "-"]
+    out = subprocess.run(argv, input=None if how == "-c" else _MAIN_ANALYSIS,
+                         capture_output=True, text=True, timeout=120)
+    assert out.returncode == 0, out.stderr
+    line = out.stdout.strip()
+    if how == "-c":
+        assert "ValueError: the analysis class `Square` is defined in an interactive" in line
+    else:
+        assert "ValueError: `executor` as a number of workers" in line and "<stdin>" in line
+    assert "Traceback" not in out.stderr

@@ -30,7 +30,7 @@ from dataclasses import dataclass
 from .inputs import Points, as_points
 from .protocol import Analysis, evaluate_row, evaluator
 from .store import Store
-from .workers import process_pool
+from .workers import check_spawnable, process_pool
 
 #: largest and smallest default chunk
 MAX_CHUNK = 512
@@ -179,6 +179,8 @@ def sweep(analysis: Analysis, grid_or_samples, executor=None, progress: bool = T
         raise ValueError(f"`analysis` must be an Analysis, got {type(analysis).__name__}")
     points: Points = as_points(grid_or_samples)
     analysis.check_inputs(points.names)
+    if isinstance(executor, int) and not isinstance(executor, bool):
+        check_spawnable(type(analysis))     # before any file or worker exists
     for name, v, least in (("chunksize", chunksize, 1), ("max_chunks", max_chunks, 1)):
         if v is not None and (isinstance(v, bool) or int(v) != v or int(v) < least):
             raise ValueError(f"`{name}` must be an integer >= {least}, got {v!r}")

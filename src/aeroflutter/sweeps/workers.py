@@ -16,11 +16,13 @@ the cores (``docs/sweeps.md``, "Threads").
 
 As with any spawned process (the default on macOS and Windows, and from Python 3.14 on Linux),
 a script that calls ``sweep(..., executor=N)`` at top level must guard it with
-``if __name__ == "__main__":``: each worker imports the caller's main module.
+``if __name__ == "__main__":``: each worker imports the caller's main module; what the
+workers could not import is refused up front (:func:`check_spawnable`).
 """
 from __future__ import annotations
 
 import os
+import sys
 import threading
 from concurrent.futures import ProcessPoolExecutor
 from multiprocessing.context import SpawnContext, SpawnProcess
@@ -51,6 +53,24 @@ class _SingleThreadProcess(SpawnProcess):
 
 class _SingleThreadContext(SpawnContext):
     Process = _SingleThreadProcess
+
+
+def check_spawnable(task_type: type) -> None:
+    """ValueError, before any worker starts, where spawned workers could not run the task:
+    a caller whose main module is not a file they can import (a script read from stdin), or
+    a task class defined in a main module they cannot import (an interactive session or
+    notebook: no file). A Dask executor pickles such classes by value and runs them."""
+    main = sys.modules.get("__main__")
+    path = getattr(main, "__file__", None)
+    if path is not None and not os.path.isfile(path):
+        raise ValueError(f"`executor` as a number of workers spawns processes that import "
+                         f"the main module, and `{path}` is not a file: run the script from "
+                         f"a file, or use executor=None or a Dask executor")
+    if task_type.__module__ == "__main__" and path is None:
+        raise ValueError(f"the analysis class `{task_type.__name__}` is defined in an "
+                         f"interactive session, which the spawned workers of `executor` as a "
+                         f"number cannot import: define it in a module, or use executor=None "
+                         f"or a Dask executor")
 
 
 def process_pool(n: int) -> ProcessPoolExecutor:
