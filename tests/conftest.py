@@ -58,3 +58,16 @@ def _threedof_unsteady_names(spec):
 # kernel cache would add a compilation of every function the suite builds to the first run.
 # tests/test_kernels.py forces both paths explicitly, whatever this default.
 os.environ.setdefault("AEROFLUTTER_KERNEL", "vm")
+
+
+@pytest.fixture
+def kernel_cache(tmp_path, monkeypatch):
+    """A fresh kernel cache (``$AEROFLUTTER_CACHE`` in ``tmp_path``) and a process with no
+    kernel loaded, no notice given and no compiler probed yet."""
+    from aeroflutter import kernels
+
+    monkeypatch.setenv(kernels.ENV_CACHE, str(tmp_path / "kernels"))
+    monkeypatch.setattr(kernels, "_LOADED", {})
+    monkeypatch.setattr(kernels, "_NOTICED", set())
+    monkeypatch.setattr(kernels, "_COMPILER", {})
+    return tmp_path / "kernels"

@@ -327,17 +327,7 @@ def test_vm_path_runs_newton_in_python():
     assert hp.converged and hp["b"] == pytest.approx(1 + a * a, rel=1e-12)
 
 
-@pytest.fixture
-def cache(tmp_path, monkeypatch):
-    """A fresh kernel cache and a process with nothing loaded or announced yet."""
-    monkeypatch.setenv(kernels.ENV_CACHE, str(tmp_path / "kernels"))
-    monkeypatch.setattr(kernels, "_LOADED", {})
-    monkeypatch.setattr(kernels, "_NOTICED", set())
-    monkeypatch.setattr(kernels, "_COMPILER", {})
-    return tmp_path / "kernels"
-
-
-def test_no_compiler_runs_newton_in_python_after_one_notice(cache, monkeypatch, capsys):
+def test_no_compiler_runs_newton_in_python_after_one_notice(kernel_cache, monkeypatch, capsys):
     monkeypatch.setenv("CC", "/nonexistent/cc")
     pr = brusselator("auto")
     a, b = 1.3, 2.69 + 0.4
@@ -351,7 +341,7 @@ def test_no_compiler_runs_newton_in_python_after_one_notice(cache, monkeypatch, 
 
 
 @needs_cc
-def test_driver_build_failure_falls_back_with_one_notice(tmp_path, cache, monkeypatch, capsys):
+def test_driver_build_failure_falls_back_with_one_notice(tmp_path, kernel_cache, monkeypatch, capsys):
     """A compiler that builds the CasADi kernels but fails on the driver's source: kernel=auto
     runs Newton in Python around the compiled kernel, after one notice; kernel=compiled
     raises KernelError naming the failure."""
@@ -379,18 +369,18 @@ def test_driver_build_failure_falls_back_with_one_notice(tmp_path, cache, monkey
     assert capsys.readouterr().err == ""
     with pytest.raises(kernels.KernelError, match="compiling `cn_bruss_aug_newton` failed"):
         locate_hopf(brusselator("compiled"), [a, b / a], {"a": a, "b": b}, "b")
-    assert not list(cache.glob("*newton*.so")) and list(cache.glob("cn_bruss_aug-*.so"))
+    assert not list(kernel_cache.glob("*newton*.so")) and list(kernel_cache.glob("cn_bruss_aug-*.so"))
 
 
 @needs_cc
-def test_driver_library_goes_through_the_kernel_cache(cache, capsys):
+def test_driver_library_goes_through_the_kernel_cache(kernel_cache, capsys):
     pr = brusselator()
     d = pr._aug_newton((pr.index("b"),))
-    libs = list(cache.glob("cn_bruss_aug_newton-*.so"))
+    libs = list(kernel_cache.glob("cn_bruss_aug_newton-*.so"))
     assert len(libs) == 1 and kernels._valid(libs[0], libs[0].with_suffix(".sha256"))
     # one compilation serves both: the kernel of the Python calls is the function in the
     # driver's library (no library of the function alone)
-    assert sorted(p.name for p in cache.glob("*.so")) == [libs[0].name]
+    assert sorted(p.name for p in kernel_cache.glob("*.so")) == [libs[0].name]
     fun = pr._aug((pr.index("b"),)).fun
     assert kernels.is_compiled(fun) and d.path == libs[0]
     # a second problem with the same function: the library loaded in this process

@@ -1,4 +1,4 @@
-"""Compiled kernels (aeroflutter.kernels): both paths give the same results, the cache, the
+"""Compiled kernels (aeroflutter.kernels): both paths give the same results, the kernel_cache, the
 fallback to CasADi's virtual machine.
 
 The compiled path needs a C compiler: under CI (``.ci/run`` installs gcc) its absence fails
@@ -41,16 +41,6 @@ def _toy(name="toy_fJ", k=1.0):
     return ca.Function(name, [x, p], [f, ca.densify(ca.jacobian(f, x))], ["x", "p"], ["f", "J"])
 
 
-@pytest.fixture
-def cache(tmp_path, monkeypatch):
-    """A fresh kernel cache and a process with nothing loaded or announced yet."""
-    monkeypatch.setenv(kernels.ENV_CACHE, str(tmp_path / "kernels"))
-    monkeypatch.setattr(kernels, "_LOADED", {})
-    monkeypatch.setattr(kernels, "_NOTICED", set())
-    monkeypatch.setattr(kernels, "_COMPILER", {})
-    return tmp_path / "kernels"
-
-
 def _run(code, env_extra, cwd):
     env = {**os.environ, **env_extra}
     return subprocess.run([sys.executable, "-c", textwrap.dedent(code)], capture_output=True,
@@ -74,15 +64,15 @@ def test_kernel_option_is_checked_and_defaults_to_auto(monkeypatch):
         System("pitchplunge", preset="hodges-pierce", kernel="jit")
 
 
-def test_vm_path_is_the_function_itself(cache):
+def test_vm_path_is_the_function_itself(kernel_cache):
     f = _toy()
     assert kernels.kernel_function(f, "vm") is f
-    assert not cache.exists()
+    assert not kernel_cache.exists()
 
 
 # -- the cache -----------------------------------------------------------------------------
 @needs_cc
-def test_compiled_equals_vm_and_is_cached(cache, monkeypatch):
+def test_compiled_equals_vm_and_is_cached(kernel_cache, monkeypatch):
     f = _toy()
     g = kernels.kernel_function(f, "compiled")
     assert kernels.is_compiled(g) and not kernels.is_compiled(f)
@@ -90,9 +80,9 @@ def test_compiled_equals_vm_and_is_cached(cache, monkeypatch):
     x, p = np.array([0.3, -1.2, 0.7]), np.array([2.0, 0.5])
     for a, b in zip(BufferedFunction(f, "vm")(x, p), BufferedFunction(g, "vm")(x, p)):
         np.testing.assert_allclose(b, a, rtol=REL, atol=0)
-    libs = sorted(cache.glob("*.so"))
+    libs = sorted(kernel_cache.glob("*.so"))
     assert len(libs) == 1 and libs[0].name.startswith("toy_fJ-")
-    assert not list(cache.glob(".build-*"))            # the build directory is removed
+    assert not list(kernel_cache.glob(".build-*"))            # the build directory is removed
     # a second process (here: an empty in-process table) loads the entry without compiling
     monkeypatch.setattr(kernels, "_LOADED", {})
 
@@ -102,13 +92,13 @@ def test_compiled_equals_vm_and_is_cached(cache, monkeypatch):
     assert kernels.is_compiled(kernels.kernel_function(_toy(), "compiled"))
     # another function (other source) is another entry
     monkeypatch.undo()
-    monkeypatch.setenv(kernels.ENV_CACHE, str(cache))
+    monkeypatch.setenv(kernels.ENV_CACHE, str(kernel_cache))
     kernels.kernel_function(_toy(k=2.0), "compiled")
-    assert len(list(cache.glob("*.so"))) == 2
+    assert len(list(kernel_cache.glob("*.so"))) == 2
 
 
 @needs_cc
-def test_a_second_call_does_not_generate_the_c_code_again(cache, monkeypatch):
+def test_a_second_call_does_not_generate_the_c_code_again(kernel_cache, monkeypatch):
     """The C source of a function is generated and hashed once per function object: a
     second call (e.g. every ``ThreeDof.state_matrices``) only looks the kernel up."""
     calls = []
@@ -133,7 +123,7 @@ def test_a_second_call_does_not_generate_the_c_code_again(cache, monkeypatch):
 
 @needs_cc
 @pytest.mark.parametrize("damage", ["truncate", "garbage", "digest"])
-def test_corrupt_entry_is_removed_and_rebuilt(cache, monkeypatch, capsys, damage):
+def test_corrupt_entry_is_removed_and_rebuilt(kernel_cache, monkeypatch, capsys, damage):
     # the entry is built by another process: this one must not have the library mapped
     # while the test damages the file in place (that would crash it, as it would any
     # process using a library overwritten under it; the cache itself never writes in place)
@@ -142,10 +132,10 @@ def test_corrupt_entry_is_removed_and_rebuilt(cache, monkeypatch, capsys, damage
         from test_kernels import _toy
         from aeroflutter import kernels
         assert kernels.is_compiled(kernels.kernel_function(_toy(), "compiled"))
-    """ % os.path.dirname(__file__), {kernels.ENV_CACHE: str(cache)}, cache.parent)
+    """ % os.path.dirname(__file__), {kernels.ENV_CACHE: str(kernel_cache)}, kernel_cache.parent)
     assert built.returncode == 0, built.stderr
     f = _toy()
-    so = next(cache.glob("*.so"))
+    so = next(kernel_cache.glob("*.so"))
     meta = so.with_suffix(".sha256")
     if damage == "truncate":
         so.write_bytes(so.read_bytes()[:1000])
@@ -220,7 +210,7 @@ def test_no_compiler_falls_back_to_the_vm_with_one_notice(tmp_path):
     assert not (tmp_path / "k").exists()
 
 
-def test_compiled_without_a_compiler_is_an_error_naming_it(cache, monkeypatch, capsys):
+def test_compiled_without_a_compiler_is_an_error_naming_it(kernel_cache, monkeypatch, capsys):
     monkeypatch.setenv("CC", "/nonexistent/cc")
     with pytest.raises(kernels.KernelError, match=r"kernel=compiled: no C compiler "
                                                   r"\(`/nonexistent/cc`\) found"):
@@ -236,13 +226,13 @@ def test_compiled_without_a_compiler_is_an_error_naming_it(cache, monkeypatch, c
         from aeroflutter.cli import main
         sys.exit(main(["eigenvalues", "pitchplunge", "--preset", "hodges-pierce", "--param",
                        "U", "--range", "0.1", "2", "--kernel", "compiled"]))
-    """, {"CC": "/nonexistent/cc", kernels.ENV_CACHE: str(cache)}, cache.parent)
+    """, {"CC": "/nonexistent/cc", kernels.ENV_CACHE: str(kernel_cache)}, kernel_cache.parent)
     assert res.returncode == 1, res.stderr
     assert res.stderr.strip().count("\n") == 0
     assert res.stderr.startswith("aeroflutter: error: kernel=compiled: no C compiler")
 
 
-def test_compile_failure_falls_back_to_the_vm_with_one_notice(tmp_path, cache, capsys,
+def test_compile_failure_falls_back_to_the_vm_with_one_notice(tmp_path, kernel_cache, capsys,
                                                               monkeypatch):
     broken = tmp_path / "brokencc"
     broken.write_text("#!/bin/sh\nif [ \"$1\" = --version ]; then echo 'brokencc 1.0'; "
@@ -256,7 +246,7 @@ def test_compile_failure_falls_back_to_the_vm_with_one_notice(tmp_path, cache, c
     assert len(err) == 2, err
     assert err[0].startswith("aeroflutter: compiling CasADi kernels with brokencc")
     assert "compiling `toy_fJ` failed (brokencc exit 3: brokencc: internal error)" in err[1]
-    assert not list(cache.glob("*.so")) and not list(cache.glob(".build-*"))
+    assert not list(kernel_cache.glob("*.so")) and not list(kernel_cache.glob(".build-*"))
     with pytest.raises(kernels.KernelError, match="compiling `toy_fJ` failed"):
         kernels.kernel_function(f, "compiled")
 
@@ -353,7 +343,7 @@ def _no_flock(monkeypatch, code):
 
 @needs_cc
 @pytest.mark.parametrize("code", ["ENOLCK", "EOPNOTSUPP"])
-def test_build_without_flock_uses_an_exclusive_lock_file(cache, monkeypatch, code):
+def test_build_without_flock_uses_an_exclusive_lock_file(kernel_cache, monkeypatch, code):
     """flock raising ENOLCK (NFS without a lock daemon) or EOPNOTSUPP: the build still
     compiles, under the O_EXCL lock file, which it removes."""
     import errno
@@ -370,7 +360,7 @@ def test_build_without_flock_uses_an_exclusive_lock_file(cache, monkeypatch, cod
     assert kernels.is_compiled(g) and len(taken) == 1
     held, existed = taken[0]
     assert held.name.endswith(".lock.excl") and existed      # the O_EXCL file was the lock
-    assert len(list(cache.glob("*.so"))) == 1 and not list(cache.glob("*.excl"))
+    assert len(list(kernel_cache.glob("*.so"))) == 1 and not list(kernel_cache.glob("*.excl"))
 
 
 def test_exclusive_lock_file_waits_for_its_holder_and_breaks_a_dead_ones(tmp_path,
