@@ -291,7 +291,7 @@ def _bench_hopf(results, kernel):
                                 omega_bar=0.6, lyapunov=False, fast=fast)
 
     ours(t0=10.0)           # fills the kernel cache (a first run compiles: docs/performance.md)
-    lb16_branch._STRUCTURES.clear()
+    lb16_branch._THREAD.__dict__.pop("structures", None)
     t_cold, _r = _best(lambda: ours(t0=10.0), 1)     # includes building every function
     t_ours, _r = _best(ours, 7)           # the fast route, each at another theta0
     res = ours(t0=10.0)

@@ -121,9 +121,22 @@ def test_cells_of_the_cli_table_and_the_sweep_store_are_the_same(tmp_path):
     assert [table[0][c] for c in ("index", "x", "ok", "info", "status", "message")] == \
         ["0", "0.30000000000000004", "true", '[{"b": 1, "a": [2.5, null]}]', "ok", "fine"]
     assert store.existing()[0]["info"] == [{"a": [2.5, None], "b": 1}]
-    # a NaN inside a JSON output is a named null, not a crash of the sweep
-    store.append([{**row, "index": 1, "info": {"v": NAN}}])
-    assert store.existing()[1]["info"] == {"v": None, "non_finite": ["v"]}
+    # a NaN inside a JSON output is null, not a crash of the sweep, and the cell keeps its
+    # type: a list reads back as the same list (resume compares it with the rows in memory)
+    store.append([{**row, "index": 1, "info": {"v": NAN}},
+                  {**row, "index": 2, "info": [1.0, NAN]}])
+    assert store.existing()[1]["info"] == {"v": None}
+    assert store.existing()[2]["info"] == [1.0, None]
+
+
+@pytest.mark.parametrize("value, text", [
+    (np.float64(NAN), ""), (np.float32(INF), ""), (np.float64(0.5), "0.5"),
+    (np.bool_(True), "true"), (np.array([1.0, NAN]), "[1.0, null]"), (np.int64(3), "3"),
+])
+def test_encode_cell_of_numpy_values(value, text):
+    """NumPy scalars and arrays are written as the Python values they hold (no ``nan``, no
+    ``True`` or array repr in a field)."""
+    assert csvcells.encode_cell(value) == text
 
 
 # -- 4: one flattening ----------------------------------------------------------------------------

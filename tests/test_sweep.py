@@ -60,6 +60,51 @@ def test_process_pool_equals_serial(fixed_point, serial, tmp_path):
     assert res.rows == serial.rows
 
 
+def test_thread_pool_equals_serial(fixed_point, serial):
+    """Any Executor, threads included: 4 threads over 30 rows in chunks of 2 give the serial
+    rows exactly."""
+    from concurrent.futures import ThreadPoolExecutor
+
+    with ThreadPoolExecutor(4) as pool:
+        res = sweep(fixed_point, Grid(GRID), executor=pool, progress=False, chunksize=2)
+    assert res.rows == serial.rows
+
+
+def test_threads_never_share_an_evaluator(tmp_path):
+    """An evaluator holds buffered CasADi evaluators (state): each thread of a thread executor
+    builds its own, and no evaluator is ever called from two threads (a shared one would
+    interleave one thread's inputs with another's outputs)."""
+    from concurrent.futures import ThreadPoolExecutor
+    from dataclasses import dataclass
+
+    from aeroflutter.sweeps.protocol import Analysis
+
+    calls: list = []              # one set of calling threads per built evaluator
+
+    @dataclass(frozen=True)
+    class Slow(Analysis):
+        tag: str
+        name = "slow"
+        inputs = ("x",)
+        outputs = (("y", "float"),)
+
+        def build(self):
+            mine: set = set()
+            calls.append(mine)            # (list.append is atomic)
+
+            def ev(row):
+                mine.add(threading.get_ident())
+                time.sleep(0.01)              # the threads' chunks overlap in time
+                return {"y": row["x"], "status": "ok", "message": ""}
+            return ev
+
+    with ThreadPoolExecutor(3) as pool:
+        res = sweep(Slow(str(tmp_path)), Grid(["x=0:11:12"]), executor=pool, progress=False,
+                    chunksize=1)
+    assert [r["y"] for r in res.rows] == [float(i) for i in range(12)]
+    assert len(calls) > 1 and all(len(threads) <= 1 for threads in calls)
+
+
 def test_dask_equals_serial_row_for_row(fixed_point, serial, cluster, tmp_path):
     res = sweep(fixed_point, Grid(GRID), executor=cluster.get_executor(), progress=False,
                 chunksize=3, out=tmp_path / "dask.parquet")

@@ -14,6 +14,7 @@ written to a file).
 from __future__ import annotations
 
 import hashlib
+import threading
 from dataclasses import dataclass
 
 from ..errors import backticked
@@ -23,7 +24,9 @@ OUTPUT_TYPES = ("float", "int", "str", "bool", "json", "object")
 #: status of a row whose evaluation raised (the message names the exception)
 ERROR = "error"
 
-_CACHE: dict = {}
+#: built evaluators, per thread: an evaluator holds buffered CasADi evaluators (state), so a
+#: thread executor's threads never share one
+_THREAD = threading.local()
 
 
 @dataclass(frozen=True)
@@ -64,11 +67,13 @@ class Analysis:
 
 
 def evaluator(analysis: Analysis):
-    """The built evaluator of ``analysis``, once per process (cached by its key)."""
+    """The built evaluator of ``analysis``, once per process and thread (cached by its key;
+    threads never share one: it holds buffers)."""
     k = analysis.key()
-    ev = _CACHE.get(k)
+    cache = _THREAD.__dict__.setdefault("evaluators", {})
+    ev = cache.get(k)
     if ev is None:
-        ev = _CACHE[k] = analysis.build()
+        ev = cache[k] = analysis.build()
     return ev
 
 

@@ -40,6 +40,7 @@ from __future__ import annotations
 
 import bisect
 import math
+import threading
 from dataclasses import dataclass, field
 from types import SimpleNamespace
 
@@ -309,16 +310,19 @@ class _Structure:
         return self._fast["map"]
 
 
-_STRUCTURES: dict = {}
+#: the structures of each reading, per thread: they hold buffered evaluators (state), so
+#: threads never share one
+_THREAD = threading.local()
 
 
 def _structure(model: LB16, system: str, u_star: str, mu_variable: str) -> _Structure:
     """The cached :class:`_Structure` for ``model``'s readings (built on first use)."""
     key = (system, u_star, mu_variable, model.options, tuple(np.asarray(model.o, float)),
            model.kernel)
-    if key not in _STRUCTURES:
-        _STRUCTURES[key] = _Structure(model, system, u_star, mu_variable)
-    return _STRUCTURES[key]
+    structures = _THREAD.__dict__.setdefault("structures", {})
+    if key not in structures:
+        structures[key] = _Structure(model, system, u_star, mu_variable)
+    return structures[key]
 
 
 class LB16Hopf:

@@ -12,6 +12,7 @@ fixed-point state on a root is the generated ``lb16_fixed_point_state``. Two rou
 from __future__ import annotations
 
 import math
+import threading
 
 import casadi as ca
 import numpy as np
@@ -34,7 +35,9 @@ NEWTON_STEP_CAP = math.radians(1.0)
 #: the compiled route's acceptance: last Newton step below this [rad]
 NEWTON_THETA_TOL = 1e-12
 
-_MAPS: dict = {}
+#: the evaluators of each residual, per thread: a BufferedFunction/BatchedFunction holds
+#: buffers (state), so threads never share one
+_THREAD = threading.local()
 
 
 def default_bracket_deg(theta0_deg: float) -> tuple[float, float]:
@@ -113,16 +116,17 @@ class StaticEquilibrium:
         """(one point, many points with p and o shared) of (R, dR/dtheta), cached per process
         (every fixed point of a sweep builds its own model)."""
         key = (id(self.residual), self.kernel)
-        if key not in _MAPS:
+        maps = _THREAD.__dict__.setdefault("maps", {})
+        if key not in maps:
             th, pp, oo = (ca.SX.sym("theta"), ca.SX.sym("p", self.residual.size1_in(1)),
                           ca.SX.sym("o", self.residual.size1_in(2)))
             R, dR = self.residual(th, pp, oo)
             one = ca.Function("lb16_R", [th, pp, oo], [R, dR], ["theta", "p", "o"],
                               ["R", "dR"])
             one = kernel_function(one, self.kernel)   # the map loops over the compiled one
-            _MAPS[key] = (self.residual, BufferedFunction(one, self.kernel),
+            maps[key] = (self.residual, BufferedFunction(one, self.kernel),
                           BatchedFunction(one, self.kernel, shared=[1, 2]))
-        return _MAPS[key][1:]
+        return maps[key][1:]
 
     def values(self, theta, p) -> np.ndarray:
         """R at every angle of ``theta`` [rad] (one mapped call)."""
