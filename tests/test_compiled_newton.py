@@ -318,6 +318,17 @@ def test_driver_equals_python_newton_on_model_a(lock, monkeypatch):
     _close(got.crossing_rate["v"], ref.crossing_rate["v"], 1e-10)
 
 
+@needs_cc
+def test_driver_refuses_inputs_of_the_wrong_size(driver):
+    """No broadcasting into C: a scalar start or data of the wrong length is a ValueError."""
+    n, d = driver.n, driver.data_size
+    args = (1e-10, 20, 1e6, 1e-3, _RCOND_MIN, 0)
+    for y0, data in ((np.ones(1), np.ones(d)), (np.ones(n), np.ones(1)),
+                     (np.ones(n + 1), np.ones(d))):
+        with pytest.raises(ValueError, match="unknowns"):
+            driver(y0, data, *args)
+
+
 # -- the paths and the fallback --------------------------------------------------------------
 def test_vm_path_runs_newton_in_python():
     pr = brusselator("vm")

@@ -423,3 +423,21 @@ def test_other_flock_errors_are_not_taken_for_a_missing_lock_service(tmp_path, m
     with open(path, "a") as fh, pytest.raises(OSError):
         kernels._lock(fh, path)
     assert not (tmp_path / "f.lock.excl").exists()
+
+
+def test_exclusive_lock_file_that_cannot_be_written_is_removed(tmp_path, monkeypatch):
+    """Writing the owner into the O_EXCL lock fails (a full cache): a build error, and no
+    ownerless lock left behind for the next builder to wait on."""
+    import errno
+    _no_flock(monkeypatch, errno.ENOLCK)
+    real_write = os.write
+
+    def write(fd, data):
+        if data.endswith(f" {os.getpid()}\n".encode()):
+            raise OSError(errno.ENOSPC, os.strerror(errno.ENOSPC))
+        return real_write(fd, data)
+    monkeypatch.setattr(kernels.os, "write", write)
+    path = tmp_path / "f.lock"
+    with open(path, "a") as fh, pytest.raises(kernels._BuildError, match="cannot lock"):
+        kernels._lock(fh, path)
+    assert not (tmp_path / "f.lock.excl").exists()

@@ -304,7 +304,8 @@ def _lock(fh, path: Path):
     on another host). A lock broken in a race costs at worst a duplicate build, never a wrong
     library: every build goes to its own temporary directory and is moved into place
     atomically, and a library is loaded only when it matches its digest.
-    An O_EXCL lock that cannot be created (a read-only cache) is a :class:`_BuildError`."""
+    An O_EXCL lock that cannot be created or written (a read-only or full cache) is a
+    :class:`_BuildError`, and leaves no lock file behind."""
     try:
         fcntl.flock(fh, fcntl.LOCK_EX)
         return None
@@ -321,9 +322,12 @@ def _lock(fh, path: Path):
                 age = time.time() - excl.stat().st_mtime
             except FileNotFoundError:
                 continue                    # released meanwhile: try again at once
-            if age > STALE_LOCK_SECONDS or _owner_gone(excl):
+            old, gone = age > STALE_LOCK_SECONDS, _owner_gone(excl)
+            if old or gone:
+                why = "its owner process is gone" if gone else \
+                    f"older than {STALE_LOCK_SECONDS:.0f} s"
                 notice(f"stale-{excl.name}", f"stale kernel cache lock {excl.name} "
-                                             f"({age:.0f} s old, owner gone) broken")
+                                             f"({age:.0f} s old, {why}) broken")
                 excl.unlink(missing_ok=True)
                 continue
             time.sleep(0.05)
@@ -333,8 +337,12 @@ def _lock(fh, path: Path):
                               f"{exc.strerror}") from None
         try:
             os.write(fd, owner)
-        finally:
+        except OSError as exc:              # e.g. ENOSPC: no ownerless lock left behind
             os.close(fd)
+            excl.unlink(missing_ok=True)
+            raise _BuildError(f"cannot lock the cache entry {excl.name}: "
+                              f"{exc.strerror}") from None
+        os.close(fd)
         return excl
 
 

@@ -79,6 +79,10 @@ class NewtonDriver:
     def __call__(self, y0, data, tol: float, max_iter: int, diverge: float, stagnation: float,
                  rcond_min: float, halvings: int):
         n, d, k = self.n, self.data_size, int(max_iter)
+        y0, data = np.asarray(y0, dtype=float).ravel(), np.asarray(data, dtype=float).ravel()
+        if y0.size != n or data.size != d:      # (no broadcasting into C)
+            raise ValueError(f"the Newton driver of `{self.name}` takes {n} unknowns and {d} "
+                             f"data values, got {y0.size} and {data.size}")
         buf = np.empty(n + d + k + 3)       # y | data | history, iterations, ratio
         buf[:n] = y0
         buf[n:n + d] = data

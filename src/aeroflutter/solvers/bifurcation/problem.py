@@ -27,7 +27,7 @@ import numpy as np
 
 from ...casadi_buffers import BufferedFunction
 from ...errors import backticked as _ticks  # (the name location and continuation import)
-from ...kernels import check_kernel, kernel_function
+from ...kernels import check_kernel, is_compiled, kernel_function
 from ...newton_driver import newton_driver
 from ._linalg import _pencil_eig
 
@@ -47,7 +47,9 @@ class _Evaluator(BufferedFunction):
     driver = None
 
     def _kernel(self) -> ca.Function:
-        if self.kernel != "vm" and self.source.nnz_out(0) == self.source.nnz_in(0):
+        # a square system not compiled already (an external has no C of its own to drive)
+        if self.kernel != "vm" and self.source.nnz_out(0) == self.source.nnz_in(0) \
+                and not is_compiled(self.source):
             self.driver = newton_driver(self.source, self.kernel)
             fun = self.driver.function() if self.driver is not None else None
             if fun is not None:
