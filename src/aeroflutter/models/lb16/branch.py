@@ -285,14 +285,14 @@ class _Structure:
                                                                            key), self.kernel)
         return self._fast[key]
 
-    def state_maps(self, k: int) -> tuple[BufferedFunction, BufferedFunction]:
-        """``p_fun`` and ``switches_fun`` mapped over k columns (each column evaluated as
-        one call of the function: :meth:`LB16Hopf.at_states`)."""
-        key = ("state", int(k))
-        if key not in self._fast:
-            self._fast[key] = (BufferedFunction(self.p_fun.fun.map(int(k)), self.kernel),
-                               BufferedFunction(self.switches_fun.fun.map(int(k)), self.kernel))
-        return self._fast[key]
+    def state_maps(self) -> tuple[BatchedFunction, BatchedFunction]:
+        """``p_fun`` (its data shared) and ``switches_fun`` (o shared) at many columns per
+        call (each column evaluated as one call of the function: :meth:`LB16Hopf.at_states`)."""
+        if "state" not in self._fast:
+            self._fast["state"] = (
+                BatchedFunction(self.p_fun.source, self.kernel, shared=[1]),
+                BatchedFunction(self.switches_fun.source, self.kernel, shared=[2]))
+        return self._fast["state"]
 
     def fast_root(self) -> BufferedFunction:
         """The fast step's root alone: (theta_guess, lam, p_model) -> (theta, last_step, x)
@@ -489,10 +489,10 @@ class LB16Hopf:
         vals = [dict(zip(self.names, (float(v) for v in self._lam_vector(vv))))
                 for vv in values]
         lam = np.array([[vv[n] for n in self.names] for vv in vals]).T
-        p_map, s_map = self._st.state_maps(k)
-        P = p_map(lam, np.repeat(self._data[:, None], k, axis=1))[0]
-        o = np.asarray(self.model.o, float).ravel()
-        S = s_map(np.array(xs).T, P, np.repeat(o[:, None], k, axis=1))[0]
+        p_map, s_map = self._st.state_maps()
+        # (the outputs are the evaluators' buffers: the columns kept are copied below)
+        P = p_map(lam, self._data)[0]
+        S = s_map(np.array(xs).T, P, np.asarray(self.model.o, float).ravel())[0]
         return [self._classify(vals[j], xs[j], P[:, j].copy(), theta=float(xs[j][X13]),
                                roots=0, switches=S[:, j].copy()) for j in range(k)]
 
