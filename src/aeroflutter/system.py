@@ -23,7 +23,7 @@ from .solvers.timeint import MAX_EVALS, bounded_solve_ivp, checked_start
 from .results import (Equilibrium, ParameterSweep, ScanEvent, StabilityScan,
                                SystemTrajectory)
 from .casadi_buffers import BufferedFunction
-from .errors import ComputationError, backticked  # noqa: F401  (ComputationError re-exported)
+from .errors import ComputationError, backticked, finite_float  # noqa: F401  (ComputationError re-exported)
 from .kernels import check_kernel
 from .loader import GeneratedModel, load_model
 from .solvers.eigen import sort_branches
@@ -46,16 +46,6 @@ def presets(gen: GeneratedModel) -> dict:
         module = importlib.import_module(f"{__package__}.models.{gen.name}")
         out.update(getattr(module, "SYSTEM_PRESETS", {}))
     return out
-
-
-def _finite(name, value) -> float:
-    try:
-        v = float(value)
-    except (TypeError, ValueError):
-        raise ValueError(f"`{name}` must be a number, got {value!r}") from None
-    if not math.isfinite(v):
-        raise ValueError(f"`{name}` must be finite, got {value!r}")
-    return v
 
 
 class System:
@@ -138,7 +128,7 @@ class System:
         if unknown:
             raise ValueError(f"unknown parameter(s) {backticked(unknown)} of model "
                              f"`{self.model.name}`; parameters: {backticked(self.names)}")
-        out = {k: _finite(k, v) for k, v in values.items()}
+        out = {k: finite_float(v, f"`{k}`") for k, v in values.items()}
         missing = [n for n in self.model.parameter_names if n not in out]
         if missing:
             named = sorted(presets(self.model))
@@ -206,7 +196,7 @@ class System:
         if bad:
             raise ValueError(f"unknown parameter(s) {backticked(bad)}; parameters: "
                              f"{backticked(self.names)}")
-        vals = {**self.values, **{k: _finite(k, v) for k, v in overrides.items()}}
+        vals = {**self.values, **{k: finite_float(v, f"`{k}`") for k, v in overrides.items()}}
         return np.array([vals[n] for n in self.names])
 
     @cached_property
@@ -404,7 +394,8 @@ class System:
 
     # -- sweeps and scans -----------------------------------------------------------------------
     def _grid(self, name, lo, hi, points, scale) -> np.ndarray:
-        lo, hi = _finite(f"{name} lower bound", lo), _finite(f"{name} upper bound", hi)
+        lo = finite_float(lo, f"`{name} lower bound`")
+        hi = finite_float(hi, f"`{name} upper bound`")
         if not hi > lo:
             raise ValueError(f"the range of `{name}` must increase, got [{lo:g}, {hi:g}]")
         if not 2 <= int(points) <= MAX_POINTS:
@@ -546,7 +537,7 @@ class System:
         the integrator's error norms square the state, and beyond that they overflow (the
         step size then collapses and the run never ends)."""
         x0 = checked_start(self._state(x0, "x0"))
-        t_end = _finite("t_end", t_end)
+        t_end = finite_float(t_end, "`t_end`")
         if t_end <= 0:
             raise ValueError(f"`t_end` must be > 0, got {t_end}")
         if int(n_out) < 2:

@@ -9,25 +9,14 @@ another grid or table is refused.
 from __future__ import annotations
 
 import hashlib
-import math
 from dataclasses import dataclass
 
 import numpy as np
 
-from ..errors import backticked
+from ..errors import backticked, finite_float
 
 #: largest number of rows of one sweep (a guard against a mistyped N)
 MAX_ROWS = 10_000_000
-
-
-def _finite(text, what) -> float:
-    try:
-        v = float(text)
-    except (TypeError, ValueError):
-        raise ValueError(f"{what} must be a number, got {text!r}") from None
-    if not math.isfinite(v):
-        raise ValueError(f"{what} must be finite, got {text!r}")
-    return v
 
 
 def _digest(names, columns) -> str:
@@ -159,8 +148,8 @@ class Grid(Points):
     @staticmethod
     def _axis(a: Axis):
         name = a.name
-        lo = _finite(a.lo, f"grid axis `{name}`: LO")
-        hi = _finite(a.hi, f"grid axis `{name}`: HI")
+        lo = finite_float(a.lo, f"grid axis `{name}`: LO")
+        hi = finite_float(a.hi, f"grid axis `{name}`: HI")
         if isinstance(a.n, bool) or int(a.n) != a.n:
             raise ValueError(f"grid axis `{name}`: N must be an integer, got {a.n!r}")
         n = int(a.n)
@@ -201,7 +190,7 @@ class Distribution:
     def __post_init__(self):
         for field_name in ("a", "b"):
             object.__setattr__(self, field_name,
-                               _finite(getattr(self, field_name),
+                               finite_float(getattr(self, field_name),
                                        f"distribution of `{self.name}`: {field_name}"))
         if self.kind == "normal":
             if self.b < 0:

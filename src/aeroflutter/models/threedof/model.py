@@ -27,7 +27,7 @@ import casadi as ca
 import numpy as np
 
 from ...casadi_buffers import BatchedFunction
-from ...errors import backticked
+from ...errors import backticked, finite_float
 from ...kernels import check_kernel
 from ...loader import load_model
 from ...results import BoundarySearch, EigenSweep, Trajectory
@@ -307,13 +307,7 @@ class ThreeDofOptions:
 
 def _speed(v) -> float:
     """The airspeed as a finite float; a NaN or infinite speed is a ValueError naming it."""
-    try:
-        value = float(v)
-    except (TypeError, ValueError):
-        raise ValueError(f"the speed `v` must be a number, got {v!r}") from None
-    if not math.isfinite(value):
-        raise ValueError(f"the speed `v` must be finite, got {v!r}")
-    return value
+    return finite_float(v, "the speed `v`")
 
 
 def _finite_at(matrix: np.ndarray, v, what: str) -> np.ndarray:
