@@ -388,10 +388,11 @@ def locate_hopf_many(problem: HopfProblem, x0s, lam_values, free: str, omega0s, 
     Y = np.concatenate([x0s, V.real, V.imag, omega0s[:, None], P[free_idx[0]][:, None]],
                        axis=1)
     N = Y.shape[1]
-    fun = problem._aug_map(free_idx, k)
+    fun = problem._aug_map(free_idx)
 
     def evaluate(Yc):
-        """(k, N) residuals and (k, N, N) Jacobians at the rows of Yc (views, no copies)."""
+        """(k, N) residuals and (k, N, N) Jacobians at the rows of Yc (views of the batch's
+        buffers, overwritten by the next evaluation: what is kept is copied, ``J_end``)."""
         R, J = fun(Yc.T, P, C)
         return R.T, J.T.reshape(k, N, N).transpose(0, 2, 1)
 

@@ -25,7 +25,7 @@ from typing import Mapping
 import casadi as ca
 import numpy as np
 
-from ...casadi_buffers import BufferedFunction
+from ...casadi_buffers import BatchedFunction, BufferedFunction
 from ...errors import backticked as _ticks  # (the name location and continuation import)
 from ...kernels import check_kernel, is_compiled, kernel_function
 from ...newton_driver import newton_driver
@@ -379,13 +379,12 @@ class HopfProblem:
             self._aug_cache[key] = resjac.driver
         return self._aug_cache[key]
 
-    def _aug_map(self, free_idx: tuple, k: int) -> BufferedFunction:
-        """:meth:`_aug` mapped over k columns of (y, p, c): one CasADi call evaluates the
-        augmented system at k points (the map loops over the compiled function)."""
-        key = (free_idx, "map", int(k))
+    def _aug_map(self, free_idx: tuple) -> BatchedFunction:
+        """:meth:`_aug` at many columns of (y, p, c) per call (:class:`BatchedFunction`: the
+        map loops over the compiled function; its outputs are reused by its next call)."""
+        key = (free_idx, "map")
         if key not in self._aug_cache:
-            self._aug_cache[key] = BufferedFunction(self._aug(free_idx).fun.map(int(k)),
-                                                    self.kernel)
+            self._aug_cache[key] = BatchedFunction(self._aug(free_idx).fun, self.kernel)
         return self._aug_cache[key]
 
     def _forms(self):
