@@ -2,6 +2,8 @@
 singularity test, pencil eigenvalues, null vectors, eigenvector normalisation."""
 from __future__ import annotations
 
+import math
+
 import numpy as np
 import scipy.linalg as sla
 
@@ -19,13 +21,18 @@ def _vec(dm) -> np.ndarray:
 
 
 def _canonical(v: np.ndarray) -> np.ndarray:
-    """Unit 2-norm, the component of largest modulus real and positive."""
+    """Unit 2-norm, the component of largest modulus real and positive.
+
+    The norm is ``np.linalg.norm``'s own arithmetic for a complex vector (the dots of the
+    real and imaginary parts), written out to skip its dispatch: the same value.
+    """
     v = np.asarray(v, dtype=complex)
-    nrm = np.linalg.norm(v)
-    if nrm == 0 or not np.isfinite(nrm):
+    vr, vi = v.real, v.imag
+    nrm = math.sqrt(vr.dot(vr) + vi.dot(vi))
+    if nrm == 0 or not math.isfinite(nrm):
         return v
     v = v / nrm
-    k = int(np.argmax(np.abs(v)))
+    k = int(np.abs(v).argmax())
     return v * (abs(v[k]) / v[k])
 
 

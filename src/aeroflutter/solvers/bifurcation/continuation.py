@@ -10,7 +10,7 @@ import numpy as np
 
 from ...results import json_number
 from ._linalg import EPS, _RCOND_MIN, _canonical, _getrf, _getrs, _lu_solve, _null_vector
-from .location import HopfPoint, _free_indices, _full_params, _newton
+from .location import _DIVERGE, HopfPoint, _free_indices, _full_params, _newton
 from .problem import HopfProblem, _Evaluator, _ticks
 from ...resultview import result_type
 
@@ -111,6 +111,7 @@ class HopfCurve:
 # ---------------------------------------------------------------------------------------------
 _CHORD_RATIO = 0.25    # residual contraction above which the chord corrector refreshes J
 _FOLD_SAFETY = 10.0    # margin on the chord tangent's error in the fold test
+_BOUND_ITER = 30       # corrections allowed in the location of a point on a bound
 # The products of two vectors on the hot paths are ``a.dot(b)``, not ``a @ b``: the same BLAS
 # dot (the same value), without matmul's generalized-ufunc dispatch, which costs about as
 # much again as the dot of a few dozen values.
@@ -120,11 +121,14 @@ class _Bordered:
     """The augmented system of a curve at fixed (p, c), with its arclength-bordered Jacobian.
 
     ``M`` is the (N, N) Fortran-ordered bordered matrix [J(y); w^T]: :meth:`jacobian` writes
-    J(y) into its first N - 1 rows, the caller writes the border row w. Both CasADi functions
-    (residual and Jacobian, residual alone) are bound once, through CasADi's buffer
-    interface, to preallocated arrays, so an evaluation costs the CasADi call and one copy
-    of y. The residual returned is an internal array, overwritten by the next call of the
-    same method: use it before calling again.
+    J(y) into its first N - 1 rows, the caller writes the border row w. ``rhs`` is the (N,)
+    bordered residual [R(y); g]: both evaluations write R(y) into ``rhs[:-1]`` (the view
+    ``r``), the caller writes the border row's residual g into ``rhs[-1]``, and ``rhs`` is the
+    right-hand side of the corrector's back-substitution as it stands (no copy). Both CasADi
+    functions (residual and Jacobian, residual alone) are bound once, through CasADi's buffer
+    interface, to these preallocated arrays, so an evaluation costs the CasADi call and one
+    copy of y. The residual returned is ``r``, overwritten by the next evaluation: use it
+    before evaluating again.
     """
 
     def __init__(self, resjac: _Evaluator, p, c):
@@ -132,15 +136,15 @@ class _Bordered:
         N = self._fun_rj.size1_in(0)
         self.N = N
         self.M = np.zeros((N, N), order="F")
+        self.rhs = np.zeros(N)
+        self.r = self.rhs[:-1]              # R(y) of the last evaluation (a view of rhs)
         self._y = np.zeros(N)
         self._p = np.array(p, dtype=float)
         self._c = np.array(c, dtype=float)
-        self._r_jac = np.empty(N - 1)       # residual output of the Jacobian evaluation
-        self._r_only = np.empty(N - 1)      # output of the residual-only evaluation
         self._jt = np.empty((N, N - 1))     # J^T in C order = J in CasADi's column-major order
         self._keep = []                     # the FunctionBuffer objects must stay alive
-        self._call_rj = self._bind(self._fun_rj, (self._r_jac, self._jt))
-        self._call_r = self._bind(self._fun_r, (self._r_only,))
+        self._call_rj = self._bind(self._fun_rj, (self.r, self._jt))
+        self._call_r = self._bind(self._fun_r, (self.r,))
 
     def _bind(self, fun, outs):
         buf, call = fun.buffer()
@@ -156,30 +160,33 @@ class _Bordered:
         self._c[:] = c
 
     def residual(self, y) -> np.ndarray:
-        """(N - 1,) augmented residual at y (without the arclength row)."""
+        """(N - 1,) augmented residual at y (without the arclength row), in ``r``."""
         self._y[:] = y
         self._call_r()
-        return self._r_only
+        return self.r
 
     def jacobian(self, y) -> np.ndarray:
         """Residual at y, as :meth:`residual`; J(y) goes into ``M[:-1]``."""
         self._y[:] = y
         self._call_rj()
         self.M[:-1] = self._jt.T
-        return self._r_jac
+        return self.r
 
 
 def _factor(M: np.ndarray):
     """LU of M (LAPACK dgetrf) as (lu, piv, pivot ratio); lu None if singular or non-finite.
 
     Same singularity test as :func:`_lu_solve` (pivot ratio <= ``_RCOND_MIN``; NaN fails it).
+    The smallest and largest pivot moduli are the ends of the sorted moduli (one NumPy call
+    for both: the same two values as ``min`` and ``max``; a NaN sorts last and fails the test).
     """
     lu, piv, info = _getrf(M)
     if info > 0:
         return None, None, 0.0
     u = np.abs(lu.diagonal())
-    umax = u.max()
-    ratio = float(u.min() / umax) if umax > 0 else 0.0
+    u.sort()
+    umax = u[-1]
+    ratio = float(u[0] / umax) if umax > 0 else 0.0
     if not ratio > _RCOND_MIN:
         return None, None, ratio
     return lu, piv, ratio
@@ -210,28 +217,33 @@ def _bordered_norm(r, g) -> float:
     return math.sqrt(float(np.vdot(r, r)) + g * g)
 
 
-def _chord_correct(bs: _Bordered, y_pred, y_base, wt, h, tol, max_iter,
-                   diverge=1e3) -> _Corrected:
-    """Chord (Shamanskii) corrector of a pseudo-arclength step.
+def _chord_correct(bs: _Bordered, y_pred, wt, target, tol, max_iter, diverge=1e3,
+                   fix=None) -> _Corrected:
+    """Chord (Shamanskii) corrector of a bordered system.
 
-    Solves R(y) = 0, wt.(y - y_base) = h from the predictor ``y_pred``. The bordered
-    matrix [J; wt^T] is evaluated and factorised at the predictor and reused: an iteration
-    costs one residual-only evaluation and one back-substitution (dgetrs). The Jacobian and
-    its LU are refreshed at the current iterate when the residual does not contract by
+    Solves R(y) = 0, wt.y = target from the predictor ``y_pred`` (a pseudo-arclength step
+    from y_k: wt = W t, target = wt.y_k + h; a point on a bound: wt = e_k, target the bound,
+    with ``fix = k``: the k-th unknown is held at ``target`` exactly, so the row's residual
+    is zero, as for Newton's method in the other unknowns). The bordered matrix [J; wt^T] is
+    evaluated and factorised at the predictor and reused: an iteration costs one
+    residual-only evaluation and one back-substitution (dgetrs). The Jacobian and its LU are
+    refreshed at the current iterate when the residual does not contract by
     ``_CHORD_RATIO``, or when at the observed rate the remaining iterations cannot reach
     ``tol``; after a refresh the iteration is a Newton step. Convergence is tested on the
-    true residual 2-norm of the full bordered system (R and the arclength row), never on the
+    true residual 2-norm of the full bordered system (R and the border row), never on the
     update size, with :func:`_newton`'s guards: halving a step only when it gives
     non-finite values, divergence by ``diverge``, stagnation at round-off, "singular" for a
     singular (or non-finite) bordered Jacobian at the predictor or a refresh.
     ``iters`` counts the corrections (back-substitutions), bounded by ``max_iter``.
     """
-    M = bs.M
+    M, rhs, r = bs.M, bs.rhs, bs.r
+    if fix is not None:
+        y_pred = y_pred.copy()
+        y_pred[fix] = target
     y = y_lu = y_pred
-    r = bs.jacobian(y)
+    bs.jacobian(y)
     M[-1] = wt
-    target = float(wt.dot(y_base)) + h          # the arclength row is wt.y - target
-    g = float(wt.dot(y)) - target
+    g = rhs[-1] = float(wt.dot(y)) - target
     res = _bordered_norm(r, g)
     if not math.isfinite(res):
         return _Corrected(y, (float("inf"),), 0, "not-converged",
@@ -241,7 +253,6 @@ def _chord_correct(bs: _Bordered, y_pred, y_base, wt, h, tol, max_iter,
     if lu is None:
         return _Corrected(y, tuple(hist), 0, "singular", f"augmented Jacobian singular at "
                           f"iteration 0 (LU pivot ratio {rcond:.2g})", None, None, y_lu, 0)
-    rhs = np.empty(bs.N)
     refreshes = 0
     it = 0
     while True:
@@ -251,9 +262,7 @@ def _chord_correct(bs: _Bordered, y_pred, y_base, wt, h, tol, max_iter,
                               f"residual {res:.3g} <= tol {tol:.3g}", lu, piv, y_lu, refreshes)
         if it == max_iter:
             break
-        rhs[:-1] = r
-        rhs[-1] = g
-        d, _info = _getrs(lu, piv, rhs)
+        d, _info = _getrs(lu, piv, rhs)     # rhs = [R(y); g] as the last evaluation left it
         dd = float(d.dot(d))
         if not math.isfinite(dd):
             return _Corrected(y, tuple(hist), it, "singular", f"non-finite correction at "
@@ -261,8 +270,10 @@ def _chord_correct(bs: _Bordered, y_pred, y_base, wt, h, tol, max_iter,
         step = 1.0
         for _ in range(12):
             y_try = y - d if step == 1.0 else y - step * d
-            r = bs.residual(y_try)
-            g = float(wt.dot(y_try)) - target
+            if fix is not None:
+                y_try[fix] = target
+            bs.residual(y_try)
+            g = rhs[-1] = float(wt.dot(y_try)) - target
             res_try = _bordered_norm(r, g)
             if math.isfinite(res_try):
                 break
@@ -286,9 +297,8 @@ def _chord_correct(bs: _Bordered, y_pred, y_base, wt, h, tol, max_iter,
         if res > tol and it < max_iter and (
                 rate > _CHORD_RATIO
                 or math.log(tol / res) / math.log(rate) > max_iter - it):
-            r = bs.jacobian(y)
+            bs.jacobian(y)
             M[-1] = wt
-            g = float(wt.dot(y)) - target
             lu, piv, rcond = _factor(M)
             if lu is None:
                 return _Corrected(y, tuple(hist), it, "singular", f"augmented Jacobian "
@@ -301,11 +311,13 @@ def _chord_correct(bs: _Bordered, y_pred, y_base, wt, h, tol, max_iter,
                       f"{tol:.3g})", lu, piv, y_lu, refreshes)
 
 
-def _bordered_tangent(lu, piv, wnorm, N):
-    """Unit (W-norm) solution of [J; w^T] t = e_N from LU factors, or None (non-finite/zero)."""
-    e = np.zeros(N)
-    e[-1] = 1.0
-    t, info = _getrs(lu, piv, e)
+def _bordered_tangent(lu, piv, wnorm, N, e_last=None):
+    """Unit (W-norm) solution of [J; w^T] t = e_N from LU factors, or None (non-finite/zero);
+    ``e_last`` is e_N if the caller has it (it is not overwritten)."""
+    if e_last is None:
+        e_last = np.zeros(N)
+        e_last[-1] = 1.0
+    t, info = _getrs(lu, piv, e_last)
     nt = wnorm(t) if info == 0 else float("nan")
     if not (nt > 0 and math.isfinite(nt)):
         return None
@@ -381,6 +393,8 @@ class _Continuation:
         self.box_idx = [(self.ip[nm], lo, hi) for nm, (lo, hi) in box.items()]
         self.W = np.ones(N)
         self.W[n:3 * n] = 0.0
+        self._e_last = np.zeros(N)      # e_N, the right-hand side of a bordered tangent
+        self._e_last[-1] = 1.0
         self.resjac = problem._aug(free_idx)
         self.base_params = dict(zip(problem.names, (float(v) for v in p_fixed)))
         self.points: list = []
@@ -418,7 +432,8 @@ class _Continuation:
         if t_prev is not None:
             bs.M[-1] = self.W * t_prev
             lu, piv, _rc = _factor(bs.M)
-            return None if lu is None else _bordered_tangent(lu, piv, self.wnorm, N)
+            return None if lu is None else _bordered_tangent(lu, piv, self.wnorm, N,
+                                                             self._e_last)
         for k in (self.ip[self.f1], self.ip[self.f2]):
             bs.M[-1] = 0.0
             bs.M[-1, k] = 1.0
@@ -450,38 +465,57 @@ class _Continuation:
         nt = 0.0 if t is None else self.wnorm(t)
         return None if nt == 0 else t / nt
 
-    def step_tangent(self, cr: _Corrected, y, t, h):
-        """Unit tangent at the corrected point of a step from (y, t), or None: step rejected.
+    def step_tangent(self, cr: _Corrected, y, t, wt, h):
+        """Unit tangent at the corrected point of a step from (y, t) (wt = W t), or None: step
+        rejected.
 
-        The chord tangent from the corrector's factorisation, replaced by the exact tangent
-        where the sign of its p1 component is in doubt (fold test); the step is rejected if
-        the corrector failed or went beyond 2 h from the predictor, or the tangent turned too
-        much (or is not defined).
+        The chord tangent of :meth:`chord_tangent`; the step is rejected if the corrector
+        failed or went beyond 2 h from the predictor, or the tangent turned too much (or is
+        not defined).
         """
         if not (cr.status == "converged" and self.wnorm(cr.y - (y + h * t)) <= 2 * h):
             return None
-        t_new = _bordered_tangent(cr.lu, cr.piv, self.wnorm, self.N)
-        if t_new is not None:
-            # exact tangent where the chord tangent's p1 sign is in doubt (fold test)
-            g0, g1 = t[self.i1], t_new[self.i1]
-            err = _FOLD_SAFETY * self.wnorm(t_new - t) / h * self.wnorm(cr.y - cr.y_lu)
-            if (g0 > 0) != (g1 > 0) or abs(g1) <= err:
-                t_new = self.tangent(cr.y, t)
-        if t_new is None or self.wdot(t, t_new) < self._COS_MAX:
+        t_new = self.chord_tangent(cr, t, wt, h)
+        if t_new is None or float(wt.dot(t_new)) < self._COS_MAX:
             return None
+        return t_new
+
+    def chord_tangent(self, cr: _Corrected, t, wt, h):
+        """Unit (W-norm) tangent at the corrector's point ``cr.y`` from its last LU, oriented
+        like t (wt = W t), h the arclength from the previous point; None if not defined.
+
+        The chord tangent: the null vector of J(y_lu) (the bordered solve with e_N, whatever
+        the border row), y_lu the predictor or the last refresh point, so no extra
+        evaluation. Its error, O(|y_new - y_lu|), only steers the next predictor and the
+        turn test; where the sign of its p1 component is in doubt (a sign change, or a
+        component within ``_FOLD_SAFETY`` times an error estimate, turning rate times
+        |y_new - y_lu|) the exact tangent at ``cr.y`` replaces it, so the fold test compares
+        exact signs.
+        """
+        t_new = _bordered_tangent(cr.lu, cr.piv, self.wnorm, self.N, self._e_last)
+        if t_new is None:
+            return None
+        if float(wt.dot(t_new)) < 0:        # (a border other than wt: no orientation)
+            t_new = -t_new
+        g0, g1 = t[self.i1], t_new[self.i1]
+        if (g0 > 0) != (g1 > 0) or abs(g1) <= (
+                _FOLD_SAFETY * self.wnorm(t_new - t) / h * self.wnorm(cr.y - cr.y_lu)):
+            t_new = self.tangent(cr.y, t)
         return t_new
 
     # -- curve points and the result ------------------------------------------------------------
     def point(self, y, hist, iters, msg=""):
         n, f1, f2 = self.n, self.f1, self.f2
         params = dict(self.base_params)
-        params[f1], params[f2] = float(y[self.ip[f1]]), float(y[self.ip[f2]])
+        params[f1], params[f2] = float(y[3 * n + 1]), float(y[3 * n + 2])
         x = y[:n].copy()
         eigs = None
         if self.eigenvalues:
             eigs = self.problem.eigenvalues(x, _full_params(self.p_fixed, self.free_idx, y, n))
+        v = np.empty(n, dtype=complex)      # v_re + i v_im, without the complex products
+        v.real, v.imag = y[n:2 * n], y[2 * n:3 * n]
         return HopfPoint(parameters=params, free=(f1, f2), omega=float(y[3 * n]),
-                         eigenvector=_canonical(y[n:2 * n] + 1j * y[2 * n:3 * n]), x=x,
+                         eigenvector=_canonical(v), x=x,
                          residual=float(hist[-1]), residual_history=tuple(hist),
                          iterations=iters, status="converged", message=msg,
                          eigenvalues=eigs, crossing_rate=None)
@@ -530,8 +564,9 @@ class _Continuation:
         y, t, h = self.y, self.t, self.h
         wt = self.W * t
         y_pred = y + h * t if self.kappa is None else y + h * t + (0.5 * h * h) * self.kappa
-        cr = _chord_correct(self.bs, y_pred, y, wt, h, self.tol, self.max_corrector)
-        t_new = self.step_tangent(cr, y, t, h)
+        cr = _chord_correct(self.bs, y_pred, wt, float(wt.dot(y)) + h, self.tol,
+                            self.max_corrector)
+        t_new = self.step_tangent(cr, y, t, wt, h)
         if t_new is None:
             self.h = h = h * 0.5
             if h < self.min_step:
@@ -547,13 +582,16 @@ class _Continuation:
         # ends of the requested ranges: replace the step's end by the point on the bound
         hit = None
         if any(not lo <= y_new[k] <= hi for k, lo, hi in self.box_idx):
-            yb, bh, bit, bst, bmsg, name, edge = self.locate_bound(y, y_new, t, t_new, h)
+            cb, name, edge = self.locate_bound(y, y_new, t, t_new, h)
             side = "upper" if edge == self.box[name][1] else "lower"
-            tb = self.tangent(yb, t) if bst == "converged" else None
-            if tb is None:
-                return self.bound_not_located(name, edge, side, bmsg)
-            y_new, hist, it, t_new = yb, bh, bit, tb
+            yb = cb.y
             h_eff = self.wdot(t, yb - y)
+            tb = None
+            if cb.status == "converged":    # (the chord tangent's error scales with 1 / h_eff)
+                tb = self.chord_tangent(cb, t, wt, h_eff) if h_eff > 0 else self.tangent(yb, t)
+            if tb is None:
+                return self.bound_not_located(name, edge, side, cb.message)
+            y_new, hist, it, t_new = yb, cb.hist, cb.iters, tb
             hit = (name, edge, side)
 
         kappa_step = (t_new - t) / h_eff if h_eff > 0 else np.zeros(self.N)
@@ -566,7 +604,7 @@ class _Continuation:
 
         # fold in p1: sign change of the tangent's p1 component
         g0, g1 = t[self.i1], t_new[self.i1]
-        if g0 != 0 and g1 != 0 and np.sign(g0) != np.sign(g1):
+        if g0 != 0 and g1 != 0 and (g0 > 0) != (g1 > 0):
             self.add_fold(y, t, h_eff, g0, g1, (y_new, hist, it, t_new))
 
         if hit is not None:
@@ -602,10 +640,14 @@ class _Continuation:
     def locate_bound(self, y_in, y_out, t_in, t_out, h_io):
         """Point on the first bound crossed between y_in (inside) and y_out (outside).
 
-        Newton's method in the other free parameter (the bounded one fixed on the bound),
-        from the quadratic arc through y_in with tangents t_in, t_out at arclength 0, h_io.
+        The augmented system with the bounded parameter held on the bound (the other free
+        parameter solved for), by the chord corrector of the curve's own bordered system
+        with the border row e_k (k the bounded parameter's position; the chord refreshes J
+        where it contracts slowly, so the iteration limit and divergence threshold are
+        Newton's, :data:`_BOUND_ITER` and ``location._DIVERGE``), from the quadratic arc
+        through y_in with tangents t_in, t_out at arclength 0, h_io.
         """
-        problem, ip, N = self.problem, self.ip, self.N
+        ip, N = self.ip, self.N
         best = None
         for name, (lo, hi) in self.box.items():
             a, b = y_in[ip[name]], y_out[ip[name]]
@@ -615,7 +657,6 @@ class _Continuation:
                     if best is None or s < best[0]:
                         best = (s, name, edge)
         s, name, edge = best
-        other = self.f2 if name == self.f1 else self.f1
         k = ip[name]
         kappa = (t_out - t_in) / h_io
         s *= h_io                     # arclength of the chord's crossing; one Newton step on
@@ -625,16 +666,10 @@ class _Continuation:
             if 0 <= s_arc <= 2 * h_io:
                 s = s_arc
         yg = y_in + s * t_in + (0.5 * s * s) * kappa
-        p_b = self.p_fixed.copy()
-        p_b[problem._index[name]] = edge
-        one = problem._aug((problem._index[other],))
-        keep = [i for i in range(N) if i != ip[name]]
-        y1, hist, it, st, msg, _J = _newton(lambda yy: one(yy, p_b, self.c), yg[keep],
-                                            self.tol, 30)
-        yb = np.empty(N)
-        yb[keep] = y1
-        yb[ip[name]] = edge
-        return yb, hist, it, st, msg, name, edge
+        e_k = np.zeros(N)
+        e_k[k] = 1.0
+        cr = _chord_correct(self.bs, yg, e_k, edge, self.tol, _BOUND_ITER, _DIVERGE, fix=k)
+        return cr, name, edge
 
     def bound_not_located(self, name, edge, side, bmsg) -> HopfCurve:
         """End at the last point inside: a bound was crossed but the point on it not found."""
@@ -660,8 +695,8 @@ class _Continuation:
         s_lo, s_hi, inside, outside, why_last = 0.0, h_eff, None, pt, str(why)
         while s_hi - s_lo > self.stop_tol:
             s = 0.5 * (s_lo + s_hi)
-            cs = _chord_correct(self.bs, y + s * t + (0.5 * s * s) * kappa_step, y, wt, s,
-                                self.tol, self.max_corrector)
+            cs = _chord_correct(self.bs, y + s * t + (0.5 * s * s) * kappa_step, wt,
+                                float(wt.dot(y)) + s, self.tol, self.max_corrector)
             if cs.status != "converged":
                 break
             ps_ = self.point(cs.y, cs.hist, cs.iters)
