@@ -253,6 +253,11 @@ def _chord_correct(bs: _Bordered, y_pred, wt, target, tol, max_iter, diverge=1e3
     if lu is None:
         return _Corrected(y, tuple(hist), 0, "singular", f"augmented Jacobian singular at "
                           f"iteration 0 (LU pivot ratio {rcond:.2g})", None, None, y_lu, 0)
+    diverged = diverge * max(res, tol)
+    # the stagnation test |step d| <= 4 eps (1 + |y|) needs |y| only where |step d| is at most
+    # 4 eps (1 + y_bound), y_bound = |y_pred| + the step lengths so far >= |y| (the triangle
+    # inequality; holding the fixed unknown only shortens a step): the same decisions
+    y_bound = math.sqrt(float(y.dot(y)))
     refreshes = 0
     it = 0
     while True:
@@ -274,7 +279,7 @@ def _chord_correct(bs: _Bordered, y_pred, wt, target, tol, max_iter, diverge=1e3
                 y_try[fix] = target
             bs.residual(y_try)
             g = rhs[-1] = float(wt.dot(y_try)) - target
-            res_try = _bordered_norm(r, g)
+            res_try = math.sqrt(float(np.vdot(r, r)) + g * g)     # _bordered_norm(r, g)
             if math.isfinite(res_try):
                 break
             step *= 0.5
@@ -285,11 +290,14 @@ def _chord_correct(bs: _Bordered, y_pred, wt, target, tol, max_iter, diverge=1e3
         y = y_try
         it += 1
         hist.append(res_try)
-        if res_try > diverge * max(hist[0], tol):
+        if res_try > diverged:
             return _Corrected(y, tuple(hist), it, "not-converged", f"corrector diverged "
                               f"(residual {res_try:.3g} at iteration {it})", lu, piv, y_lu,
                               refreshes)
-        if res_try > tol and step * math.sqrt(dd) <= 4 * EPS * (1 + math.sqrt(float(y.dot(y)))):
+        size = step * math.sqrt(dd)
+        y_bound += size
+        if res_try > tol and size <= 4 * EPS * (1 + y_bound) \
+                and size <= 4 * EPS * (1 + math.sqrt(float(y.dot(y)))):
             return _Corrected(y, tuple(hist), it, "not-converged", f"corrector stagnated at "
                               f"residual {res_try:.3g} > tol {tol:.3g} (round-off floor?)",
                               lu, piv, y_lu, refreshes)
@@ -498,9 +506,12 @@ class _Continuation:
         if float(wt.dot(t_new)) < 0:        # (a border other than wt: no orientation)
             t_new = -t_new
         g0, g1 = t[self.i1], t_new[self.i1]
-        if (g0 > 0) != (g1 > 0) or abs(g1) <= (
-                _FOLD_SAFETY * self.wnorm(t_new - t) / h * self.wnorm(cr.y - cr.y_lu)):
-            t_new = self.tangent(cr.y, t)
+        if (g0 > 0) != (g1 > 0):
+            return self.tangent(cr.y, t)
+        # the estimate uses |t_new - t| <= 2 (unit vectors) before computing it
+        shift = _FOLD_SAFETY / h * self.wnorm(cr.y - cr.y_lu)
+        if abs(g1) <= 2 * shift and abs(g1) <= shift * self.wnorm(t_new - t):
+            return self.tangent(cr.y, t)
         return t_new
 
     # -- curve points and the result ------------------------------------------------------------
@@ -610,9 +621,11 @@ class _Continuation:
         if hit is not None:
             return self.reached_bound(pt, *hit)
         self.points.append(pt)
-        # closed curve: back at the start, having passed its normal plane
+        # closed curve: back at the start, having passed its normal plane (the W-norm is at
+        # least the p1 component's modulus: that test first)
         y_start, wt_start = self.y_start, self.wt_start
-        if self.accepted >= 3 and self.wnorm(y_new - y_start) <= h \
+        if self.accepted >= 3 and abs(y_new[self.i1] - y_start[self.i1]) <= h \
+                and self.wnorm(y_new - y_start) <= h \
                 and float(wt_start.dot(y_start - y)) > 0 >= float(wt_start.dot(y_start - y_new)):
             return self.outcome("closed", f"the curve closed on its start after "
                                           f"{self.accepted} steps")
