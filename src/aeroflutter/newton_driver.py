@@ -41,10 +41,12 @@ from . import kernels
 CONVERGED, MAX_ITER, SINGULAR, NONFINITE_START, NONFINITE_STEP, DIVERGED, STAGNATED = range(7)
 #: exit codes of the compiled driver only (no result: an error is raised)
 NO_MEMORY, EVAL_FAILED = 7, 8
+#: exit code of the chord corrector only: a non-finite correction (its LU stays valid)
+NONFINITE_CORRECTION = 9
 EXIT_CODES = {"CONVERGED": CONVERGED, "MAX_ITER": MAX_ITER, "SINGULAR": SINGULAR,
               "NONFINITE_START": NONFINITE_START, "NONFINITE_STEP": NONFINITE_STEP,
               "DIVERGED": DIVERGED, "STAGNATED": STAGNATED, "NO_MEMORY": NO_MEMORY,
-              "EVAL_FAILED": EVAL_FAILED}
+              "EVAL_FAILED": EVAL_FAILED, "NONFINITE_CORRECTION": NONFINITE_CORRECTION}
 
 _DRIVER_C = Path(__file__).with_name("newton_driver.c")
 _D, _I = ctypes.c_double, ctypes.c_int
@@ -119,6 +121,139 @@ class NewtonDriver:
         return (None if code == SINGULAR else x), float(ratio[0])
 
 
+class ChordDriver:
+    """The compiled chord corrector of one bordered system (built by :func:`chord_driver`):
+    the loop of :func:`~aeroflutter.solvers.bifurcation.continuation._chord_correct` in C.
+
+    ``driver(y_pred, data, wt, target, tol, max_iter, diverge, fix, rcond_min, halvings,
+    stagnation, chord_ratio)`` (``fix`` None or the unknown held at ``target``) returns
+    (y, history, iterations, exit code, refreshes, pivot ratio, lu, piv, y_lu): the last
+    iterate, the bordered residual 2-norm of every iterate (predictor first), the
+    corrections taken, the :data:`EXIT_CODES` value, the Jacobian refreshes, and the LU of
+    the last bordered Jacobian [J(y_lu); wt^T] as SciPy's ``dgetrf`` gives it (Fortran
+    order, 0-based pivots: ``dgetrs`` solves with it), valid unless the code is
+    ``SINGULAR``. :meth:`function` and :meth:`residual_function` are the two CasADi
+    functions of the library, compiled.
+    """
+
+    def __init__(self, lib: ctypes.CDLL, fun: ca.Function, rfun: ca.Function, path: Path):
+        self.lib, self.path, self.source, self.residual_source = lib, path, fun, rfun
+        self.name = fun.name()
+        self.n = fun.nnz_in(0)
+        self.data_size = sum(fun.nnz_in(i) for i in range(1, fun.n_in()))
+        self._chord = lib.aeroflutter_chord
+        self._chord.restype = _I
+        self._chord.argtypes = [_P, _P, _P, _D, _D, _I, _D, _I, _D, _I, _D, _D, _P, _P, _P, _P]
+
+    def __call__(self, y_pred, data, wt, target: float, tol: float, max_iter: int,
+                 diverge: float, fix, rcond_min: float, halvings: int, stagnation: float,
+                 chord_ratio: float):
+        n, k = self.n, int(max_iter)
+        y = np.array(y_pred, dtype=float)           # (a copy: the driver writes into it)
+        data = np.ascontiguousarray(data, dtype=float)
+        wt = np.ascontiguousarray(wt, dtype=float)
+        if y.shape != (n,) or data.shape != (self.data_size,) or wt.shape != (n,):
+            raise ValueError(f"the chord driver of `{self.name}` takes {n} unknowns, "
+                             f"{self.data_size} data values and a border of {n}")
+        out = np.empty(k + 4)
+        lu = np.empty((n, n), order="F")
+        piv = np.empty(n, dtype=np.int32)
+        y_lu = np.empty(n)
+        code = self._chord(y.ctypes.data, data.ctypes.data, wt.ctypes.data, float(target),
+                           tol, k, diverge, -1 if fix is None else int(fix), rcond_min,
+                           halvings, stagnation, chord_ratio, out.ctypes.data, lu.ctypes.data,
+                           piv.ctypes.data, y_lu.ctypes.data)
+        if code in (NO_MEMORY, EVAL_FAILED):
+            what = "out of memory" if code == NO_MEMORY else "the CasADi function failed"
+            raise RuntimeError(f"the compiled chord driver of `{self.name}` stopped: {what}")
+        it = int(out[k + 1])
+        return (y, tuple(out[:it + 1].tolist()), it, code, int(out[k + 2]), float(out[k + 3]),
+                lu, piv, y_lu)
+
+    def function(self) -> ca.Function | None:
+        """The (y, data...) -> (r, J) function, compiled, from the driver's library."""
+        return kernels._load(self.source, self.path)
+
+    def residual_function(self) -> ca.Function | None:
+        """The (y, data...) -> r function, compiled, from the driver's library."""
+        return kernels._load(self.residual_source, self.path)
+
+
+def _config(fun: ca.Function, sizes_of) -> list:
+    """The configuration lines common to both drivers: the data inputs' offsets, CasADi's
+    work sizes (``sizes_of("ARG")``...) and the exit codes."""
+    sizes = [fun.nnz_in(i) for i in range(1, fun.n_in())]
+    offsets = [0, *np.cumsum([0, *sizes[:-1]]).tolist()] if sizes else [0]
+    return [
+        f"#define AF_N_IN {fun.n_in()}",
+        f"static const long af_in_offset[{len(offsets)}] = "
+        f"{{{', '.join(str(int(o)) for o in offsets)}}};",
+        *(f"#define AF_SZ_{what} {sizes_of(what)}" for what in ("ARG", "RES", "IW", "W")),
+        *(f"#define AF_{name} {code}" for name, code in EXIT_CODES.items()),
+    ]
+
+
+def chord_source(fun: ca.Function, rfun: ca.Function) -> str:
+    """The C source of the chord driver of (``fun``, ``rfun``): CasADi's code of both, the
+    configuration block, ``newton_driver.c`` in its ``AF_CHORD`` part. RuntimeError when they
+    cannot be driven (no C, compiled kernels inside, or not (y, data...) -> (R, dense dR/dy)
+    with m = n - 1 equations and (y, data...) -> R on the same inputs)."""
+    n = fun.nnz_in(0)
+    m = n - 1
+    if not (fun.n_out() == 2 and rfun.n_out() == 1 and fun.n_in() >= 1
+            and fun.n_in() == rfun.n_in() and fun.nnz_out(0) == m and rfun.nnz_out(0) == m
+            and fun.sparsity_out(1).is_dense() and fun.size_out(1) == (m, n)
+            and all(fun.sparsity_in(i).is_dense() and rfun.nnz_in(i) == fun.nnz_in(i)
+                    for i in range(fun.n_in()))):
+        raise RuntimeError(f"`{fun.name()}`, `{rfun.name()}` are not a bordered system's "
+                           f"(y, data...) -> (R, dense dR/dy) and -> R")
+    gen = ca.CodeGenerator(f"{fun.name()}_chord.c", {"with_header": False})
+    gen.add(fun)
+    gen.add(rfun)
+    source = gen.dump()
+    if kernels._EXTERNAL_MARK in source:
+        raise RuntimeError(f"`{fun.name()}` calls compiled kernels")
+
+    def size(what):
+        return max(getattr(f, f"sz_{what.lower()}")() for f in (fun, rfun))
+
+    config = ["/* aeroflutter.newton_driver: configuration of the chord driver below */",
+              "#define AF_CHORD 1", f"#define AF_FUN {fun.name()}",
+              f"#define AF_RFUN {rfun.name()}", f"#define AF_N {n}", f"#define AF_M {m}",
+              *_config(fun, size)]
+    return "\n".join([source, *config, _DRIVER_C.read_text()])
+
+
+def chord_driver(fun: ca.Function, rfun: ca.Function, kernel=None) -> ChordDriver | None:
+    """The compiled chord driver of the bordered system (``fun``: R and J, ``rfun``: R), or
+    None on the ``vm`` path and, after a one-line notice, where ``kernel="auto"`` cannot
+    have it; ``kernel="compiled"``: the driver or :class:`~aeroflutter.kernels.KernelError`.
+    Built and cached as :func:`newton_driver`'s library."""
+    kernel = kernels.check_kernel(kernel)
+    if kernel == "vm":
+        return None
+    then = "the chord corrector runs in Python around the compiled kernels"
+    name = f"{fun.name()}_chord"
+    try:
+        source = chord_source(fun, rfun)
+    except RuntimeError as exc:
+        return kernels._fallback(kernel, None, f"codegen-{name}", f"no chord driver for "
+                                 f"`{fun.name()}` ({str(exc).strip().splitlines()[-1][:120]})",
+                                 then)
+    digest = hashlib.sha256(source.encode()).hexdigest()
+
+    def load(so: Path):
+        try:
+            lib = ctypes.CDLL(str(so))
+            size = lib.aeroflutter_chord_size
+        except (OSError, AttributeError):
+            return None
+        size.restype = _I
+        return ChordDriver(lib, fun, rfun, so) if size() == fun.nnz_in(0) else None
+
+    return kernels.compiled_library(name, digest, lambda: source, load, kernel, None, then)
+
+
 def driver_source(fun: ca.Function) -> str:
     """The C source of ``fun``'s driver: CasADi's code of ``fun``, the configuration block,
     ``newton_driver.c``. RuntimeError when ``fun`` cannot be driven (CasADi cannot generate C
@@ -131,21 +266,9 @@ def driver_source(fun: ca.Function) -> str:
     source = kernels._source(fun)
     if kernels._EXTERNAL_MARK in source:
         raise RuntimeError(f"`{fun.name()}` calls compiled kernels")
-    sizes = [fun.nnz_in(i) for i in range(1, fun.n_in())]
-    offsets = [0, *np.cumsum([0, *sizes[:-1]]).tolist()] if sizes else [0]
-    config = [
-        "/* aeroflutter.newton_driver: configuration of the driver below */",
-        f"#define AF_FUN {fun.name()}",
-        f"#define AF_N {n}",
-        f"#define AF_N_IN {fun.n_in()}",
-        f"static const long af_in_offset[{len(offsets)}] = "
-        f"{{{', '.join(str(int(o)) for o in offsets)}}};",
-        f"#define AF_SZ_ARG {fun.sz_arg()}",
-        f"#define AF_SZ_RES {fun.sz_res()}",
-        f"#define AF_SZ_IW {fun.sz_iw()}",
-        f"#define AF_SZ_W {fun.sz_w()}",
-        *(f"#define AF_{name} {code}" for name, code in EXIT_CODES.items()),
-    ]
+    config = ["/* aeroflutter.newton_driver: configuration of the driver below */",
+              f"#define AF_FUN {fun.name()}", f"#define AF_N {n}",
+              *_config(fun, lambda what: getattr(fun, f"sz_{what.lower()}")())]
     return "\n".join([source, *config, _DRIVER_C.read_text()])
 
 

@@ -9,8 +9,11 @@ from typing import Callable, Mapping, NamedTuple, Sequence
 import numpy as np
 
 from ...results import json_number
-from ._linalg import EPS, _RCOND_MIN, _canonical, _getrf, _getrs, _lu_solve, _null_vector
-from .location import _DIVERGE, HopfPoint, _free_indices, _full_params, _newton
+from ._linalg import _RCOND_MIN, _canonical, _getrf, _getrs, _lu_solve, _null_vector
+from .location import (_DIVERGE, _HALVINGS, _STAGNATION, HopfPoint, _free_indices,
+                       _full_params, _newton)
+from ...newton_driver import (CONVERGED, DIVERGED, MAX_ITER, NONFINITE_CORRECTION,
+                              NONFINITE_START, NONFINITE_STEP, SINGULAR, STAGNATED)
 from .problem import HopfProblem, _Evaluator, _ticks
 from ...resultview import result_type
 
@@ -131,8 +134,12 @@ class _Bordered:
     before evaluating again.
     """
 
-    def __init__(self, resjac: _Evaluator, p, c):
-        self._fun_rj, self._fun_r = resjac.fun, resjac.residual_function()
+    def __init__(self, resjac: _Evaluator, p, c, driver=None):
+        self.driver = driver
+        funs = (driver.function(), driver.residual_function()) if driver else (None, None)
+        if None in funs:    # (the driver's library holds both functions, compiled)
+            funs = resjac.fun, resjac.residual_function()
+        self._fun_rj, self._fun_r = funs
         N = self._fun_rj.size1_in(0)
         self.N = N
         self.M = np.zeros((N, N), order="F")
@@ -141,6 +148,7 @@ class _Bordered:
         self._y = np.zeros(N)
         self._p = np.array(p, dtype=float)
         self._c = np.array(c, dtype=float)
+        self.data = np.concatenate([self._p, self._c])     # the driver's data inputs (p, c)
         self._jt = np.empty((N, N - 1))     # J^T in C order = J in CasADi's column-major order
         self._keep = []                     # the FunctionBuffer objects must stay alive
         self._call_rj = self._bind(self._fun_rj, (self.r, self._jt))
@@ -158,6 +166,7 @@ class _Bordered:
     def set_c(self, c):
         """New normalisation vector c (2n,)."""
         self._c[:] = c
+        self.data[self._p.size:] = c
 
     def residual(self, y) -> np.ndarray:
         """(N - 1,) augmented residual at y (without the arclength row), in ``r``."""
@@ -217,6 +226,35 @@ def _bordered_norm(r, g) -> float:
     return math.sqrt(float(np.vdot(r, r)) + g * g)
 
 
+def _corrected(code, y, hist, it, refreshes, rcond, lu, piv, y_lu, tol, max_iter):
+    """The :class:`_Corrected` of an exit ``code`` of the chord loop (the codes of
+    :mod:`aeroflutter.newton_driver`), for the Python loop and the compiled one alike."""
+    hist = tuple(hist)
+    res = hist[-1]
+    if code == CONVERGED:
+        return _Corrected(y, hist, it, "converged", f"converged in {it} iterations "
+                          f"({refreshes} Jacobian refreshes), residual {res:.3g} <= tol "
+                          f"{tol:.3g}", lu, piv, y_lu, refreshes)
+    if code == SINGULAR:
+        return _Corrected(y, hist, it, "singular", f"augmented Jacobian singular at "
+                          f"iteration {it} (LU pivot ratio {rcond:.2g})", None, None, y_lu,
+                          refreshes)
+    status, message = "not-converged", {
+        NONFINITE_START: "non-finite residual at the predictor",
+        NONFINITE_STEP: f"non-finite residual along the corrector step at iteration {it}",
+        DIVERGED: f"corrector diverged (residual {res:.3g} at iteration {it})",
+        STAGNATED: f"corrector stagnated at residual {res:.3g} > tol {tol:.3g} (round-off "
+                   f"floor?)",
+        MAX_ITER: f"no convergence in {max_iter} iterations (residual {res:.3g} > tol "
+                  f"{tol:.3g})",
+    }.get(code, "")
+    if code == NONFINITE_CORRECTION:
+        status, message = "singular", f"non-finite correction at iteration {it}"
+    if code == NONFINITE_START:
+        lu = piv = None
+    return _Corrected(y, hist, it, status, message, lu, piv, y_lu, refreshes)
+
+
 def _chord_correct(bs: _Bordered, y_pred, wt, target, tol, max_iter, diverge=1e3,
                    fix=None) -> _Corrected:
     """Chord (Shamanskii) corrector of a bordered system.
@@ -235,7 +273,17 @@ def _chord_correct(bs: _Bordered, y_pred, wt, target, tol, max_iter, diverge=1e3
     non-finite values, divergence by ``diverge``, stagnation at round-off, "singular" for a
     singular (or non-finite) bordered Jacobian at the predictor or a refresh.
     ``iters`` counts the corrections (back-substitutions), bounded by ``max_iter``.
+
+    Where ``bs`` has a compiled chord driver (:func:`aeroflutter.newton_driver.chord_driver`:
+    the compiled path) the whole loop is one call of it, test for test the loop below; the
+    LU there is the driver's (unblocked, LAPACK dgetf2's algorithm), so the two paths agree
+    to rounding.
     """
+    if bs.driver is not None:
+        y, hist, it, code, refreshes, rcond, lu, piv, y_lu = bs.driver(
+            y_pred, bs.data, wt, target, tol, max_iter, diverge, fix, _RCOND_MIN, _HALVINGS,
+            _STAGNATION, _CHORD_RATIO)
+        return _corrected(code, y, hist, it, refreshes, rcond, lu, piv, y_lu, tol, max_iter)
     M, rhs, r = bs.M, bs.rhs, bs.r
     if fix is not None:
         y_pred = y_pred.copy()
@@ -246,13 +294,12 @@ def _chord_correct(bs: _Bordered, y_pred, wt, target, tol, max_iter, diverge=1e3
     g = rhs[-1] = float(wt.dot(y)) - target
     res = _bordered_norm(r, g)
     if not math.isfinite(res):
-        return _Corrected(y, (float("inf"),), 0, "not-converged",
-                          "non-finite residual at the predictor", None, None, y_lu, 0)
+        return _corrected(NONFINITE_START, y, (float("inf"),), 0, 0, 0.0, None, None, y_lu,
+                          tol, max_iter)
     hist = [res]
     lu, piv, rcond = _factor(M)
     if lu is None:
-        return _Corrected(y, tuple(hist), 0, "singular", f"augmented Jacobian singular at "
-                          f"iteration 0 (LU pivot ratio {rcond:.2g})", None, None, y_lu, 0)
+        return _corrected(SINGULAR, y, hist, 0, 0, rcond, None, None, y_lu, tol, max_iter)
     diverged = diverge * max(res, tol)
     # the stagnation test |step d| <= 4 eps (1 + |y|) needs |y| only where |step d| is at most
     # 4 eps (1 + y_bound), y_bound = |y_pred| + the step lengths so far >= |y| (the triangle
@@ -260,20 +307,20 @@ def _chord_correct(bs: _Bordered, y_pred, wt, target, tol, max_iter, diverge=1e3
     y_bound = math.sqrt(float(y.dot(y)))
     refreshes = 0
     it = 0
+    code = MAX_ITER
     while True:
         if res <= tol:
-            return _Corrected(y, tuple(hist), it, "converged",
-                              f"converged in {it} iterations ({refreshes} Jacobian refreshes), "
-                              f"residual {res:.3g} <= tol {tol:.3g}", lu, piv, y_lu, refreshes)
+            code = CONVERGED
+            break
         if it == max_iter:
             break
         d, _info = _getrs(lu, piv, rhs)     # rhs = [R(y); g] as the last evaluation left it
         dd = float(d.dot(d))
         if not math.isfinite(dd):
-            return _Corrected(y, tuple(hist), it, "singular", f"non-finite correction at "
-                              f"iteration {it}", lu, piv, y_lu, refreshes)
+            code = NONFINITE_CORRECTION
+            break
         step = 1.0
-        for _ in range(12):
+        for _ in range(_HALVINGS):
             y_try = y - d if step == 1.0 else y - step * d
             if fix is not None:
                 y_try[fix] = target
@@ -284,39 +331,33 @@ def _chord_correct(bs: _Bordered, y_pred, wt, target, tol, max_iter, diverge=1e3
                 break
             step *= 0.5
         else:
-            return _Corrected(y, tuple(hist), it, "not-converged", f"non-finite residual "
-                              f"along the corrector step at iteration {it}", lu, piv, y_lu,
-                              refreshes)
+            code = NONFINITE_STEP
+            break
         y = y_try
         it += 1
         hist.append(res_try)
         if res_try > diverged:
-            return _Corrected(y, tuple(hist), it, "not-converged", f"corrector diverged "
-                              f"(residual {res_try:.3g} at iteration {it})", lu, piv, y_lu,
-                              refreshes)
+            code = DIVERGED
+            break
         size = step * math.sqrt(dd)
         y_bound += size
-        if res_try > tol and size <= 4 * EPS * (1 + y_bound) \
-                and size <= 4 * EPS * (1 + math.sqrt(float(y.dot(y)))):
-            return _Corrected(y, tuple(hist), it, "not-converged", f"corrector stagnated at "
-                              f"residual {res_try:.3g} > tol {tol:.3g} (round-off floor?)",
-                              lu, piv, y_lu, refreshes)
+        if res_try > tol and size <= _STAGNATION * (1 + y_bound) \
+                and size <= _STAGNATION * (1 + math.sqrt(float(y.dot(y)))):
+            code = STAGNATED
+            break
         rate, res = res_try / res, res_try
         if res > tol and it < max_iter and (
                 rate > _CHORD_RATIO
                 or math.log(tol / res) / math.log(rate) > max_iter - it):
             bs.jacobian(y)
             M[-1] = wt
-            lu, piv, rcond = _factor(M)
-            if lu is None:
-                return _Corrected(y, tuple(hist), it, "singular", f"augmented Jacobian "
-                                  f"singular at iteration {it} (LU pivot ratio {rcond:.2g})",
-                                  None, None, y, refreshes)
             y_lu = y
             refreshes += 1
-    return _Corrected(y, tuple(hist), max_iter, "not-converged",
-                      f"no convergence in {max_iter} iterations (residual {res:.3g} > tol "
-                      f"{tol:.3g})", lu, piv, y_lu, refreshes)
+            lu, piv, rcond = _factor(M)
+            if lu is None:
+                code = SINGULAR
+                break
+    return _corrected(code, y, hist, it, refreshes, rcond, lu, piv, y_lu, tol, max_iter)
 
 
 def _bordered_tangent(lu, piv, wnorm, N, e_last=None):
@@ -544,7 +585,8 @@ class _Continuation:
         y = np.concatenate([start.x, v0.real, v0.imag, [start.omega],
                             [start.parameters[f1]], [start.parameters[f2]]])
         y, self.c = self.norm_c(y)
-        self.bs = _Bordered(self.resjac, self.p_fixed, self.c)
+        self.bs = _Bordered(self.resjac, self.p_fixed, self.c,
+                            self.problem._aug_chord(self.free_idx))
         self.points.append(self.point(y, (start.residual,), 0, "start"))
         t = self.tangent(y, None)
         if t is None or not np.all(np.isfinite(t)):

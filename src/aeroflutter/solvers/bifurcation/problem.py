@@ -28,7 +28,7 @@ import numpy as np
 from ...casadi_buffers import BatchedFunction, BufferedFunction
 from ...errors import backticked as _ticks  # (the name location and continuation import)
 from ...kernels import check_kernel, is_compiled, kernel_function
-from ...newton_driver import newton_driver
+from ...newton_driver import chord_driver, newton_driver
 from ._linalg import _pencil_eig
 
 
@@ -362,9 +362,12 @@ class HopfProblem:
         fun = self._function(f"{self.name}_aug", [y, pf, c], [R, ca.densify(ca.jacobian(R, y))],
                              ["y", "p", "c"], ["r", "jac_r_y"])
         resjac = _Evaluator(fun, self.kernel)
-        # the residual alone, for the chord corrector of continue_hopf (built on first use)
-        resjac.residual_function = functools.cache(lambda: kernel_function(self._function(
-            f"{self.name}_aug_r", [y, pf, c], [R], ["y", "p", "c"], ["r"]), self.kernel))
+        # the residual alone, for the chord corrector of continue_hopf (built on first use):
+        # the function as built, and on the kernel path
+        resjac.residual_source = functools.cache(lambda: self._function(
+            f"{self.name}_aug_r", [y, pf, c], [R], ["y", "p", "c"], ["r"]))
+        resjac.residual_function = functools.cache(
+            lambda: kernel_function(resjac.residual_source(), self.kernel))
         self._aug_cache[free_idx] = resjac
         return resjac
 
@@ -377,6 +380,18 @@ class HopfProblem:
             resjac = self._aug(free_idx)
             resjac.fun                          # the kernel and its driver, built together
             self._aug_cache[key] = resjac.driver
+        return self._aug_cache[key]
+
+    def _aug_chord(self, free_idx: tuple):
+        """The compiled chord driver (:func:`aeroflutter.newton_driver.chord_driver`) of the
+        curve's system :meth:`_aug` (two free parameters) and its residual, for
+        :func:`~.continuation.continue_hopf`; None on CasADi's virtual machine or where
+        (``kernel="auto"``, after a notice) it cannot be built; built on first use."""
+        key = (free_idx, "chord")
+        if key not in self._aug_cache:
+            resjac = self._aug(free_idx)
+            self._aug_cache[key] = chord_driver(resjac.source, resjac.residual_source(),
+                                                self.kernel)
         return self._aug_cache[key]
 
     def _aug_map(self, free_idx: tuple) -> BatchedFunction:
