@@ -877,6 +877,8 @@ def continue_hopf(problem: HopfProblem, start: HopfPoint, free: Sequence[str],
     if direction not in (1, -1):
         raise ValueError("`direction` must be +1 or -1")
     max_step, min_step = _check_steps(step, max_step, min_step, max_steps)
+    if not (tol > 0 and math.isfinite(tol)):
+        raise ValueError("`tol` must be finite and > 0")
     p_fixed = problem.parameter_vector(start.parameters)
     box = _check_bounds(problem, bounds, (f1, f2), start)
     run = _Continuation(problem, start, (f1, f2), free_idx, p_fixed, box, step=step,
