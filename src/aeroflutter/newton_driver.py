@@ -171,12 +171,18 @@ class ChordDriver:
                 lu, piv, y_lu)
 
     def function(self) -> ca.Function | None:
-        """The (y, data...) -> (r, J) function, compiled, from the driver's library."""
-        return kernels._load(self.source, self.path)
+        """The (y, data...) -> (r, J) function, compiled, from the driver's library (loaded
+        on first use)."""
+        if not hasattr(self, "_fun"):
+            self._fun = kernels._load(self.source, self.path)
+        return self._fun
 
     def residual_function(self) -> ca.Function | None:
-        """The (y, data...) -> r function, compiled, from the driver's library."""
-        return kernels._load(self.residual_source, self.path)
+        """The (y, data...) -> r function, compiled, from the driver's library (loaded on
+        first use)."""
+        if not hasattr(self, "_rfun"):
+            self._rfun = kernels._load(self.residual_source, self.path)
+        return self._rfun
 
 
 def _config(fun: ca.Function, sizes_of) -> list:
