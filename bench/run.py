@@ -363,6 +363,9 @@ def _bench_hopf(results, kernel):
     stop_cost = (t_stop,)
     floor = t_eig + t_solve
     results["hopf_continuation_seconds_per_point"] = t_cont / n_pts
+    # the corrector ran in the compiled chord driver (newton_driver.chord_driver), not Python
+    results["hopf_continuation_chord_compiled"] = problem._aug_chord(
+        tuple(problem._index[k] for k in ("omega_bar", "ln_mu"))) is not None
     results["hopf_continuation_points"] = n_pts
     results["hopf_continuation_live_stop_seconds_per_point"] = stop_cost[0] / n_live
     results["hopf_floor_eig_pencil_seconds"] = t_eig

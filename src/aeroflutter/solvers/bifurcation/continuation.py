@@ -529,9 +529,11 @@ class _Continuation:
             return None
         return t_new
 
-    def chord_tangent(self, cr: _Corrected, t, wt, h):
+    def chord_tangent(self, cr: _Corrected, t, wt, h, orient=False):
         """Unit (W-norm) tangent at the corrector's point ``cr.y`` from its last LU, oriented
         like t (wt = W t), h the arclength from the previous point; None if not defined.
+        With the border wt (a step) the solve orients it (wt.t_new > 0); another border (a
+        bound's) needs ``orient``.
 
         The chord tangent: the null vector of J(y_lu) (the bordered solve with e_N, whatever
         the border row), y_lu the predictor or the last refresh point, so no extra
@@ -544,7 +546,7 @@ class _Continuation:
         t_new = _bordered_tangent(cr.lu, cr.piv, self.wnorm, self.N, self._e_last)
         if t_new is None:
             return None
-        if float(wt.dot(t_new)) < 0:        # (a border other than wt: no orientation)
+        if orient and float(wt.dot(t_new)) < 0:
             t_new = -t_new
         g0, g1 = t[self.i1], t_new[self.i1]
         if (g0 > 0) != (g1 > 0):
@@ -641,7 +643,8 @@ class _Continuation:
             h_eff = self.wdot(t, yb - y)
             tb = None
             if cb.status == "converged":    # (the chord tangent's error scales with 1 / h_eff)
-                tb = self.chord_tangent(cb, t, wt, h_eff) if h_eff > 0 else self.tangent(yb, t)
+                tb = (self.chord_tangent(cb, t, wt, h_eff, orient=True) if h_eff > 0
+                      else self.tangent(yb, t))
             if tb is None:
                 return self.bound_not_located(name, edge, side, cb.message)
             y_new, hist, it, t_new = yb, cb.hist, cb.iters, tb
