@@ -514,15 +514,15 @@ class _Continuation:
         nt = 0.0 if t is None else self.wnorm(t)
         return None if nt == 0 else t / nt
 
-    def step_tangent(self, cr: _Corrected, y, t, wt, h):
-        """Unit tangent at the corrected point of a step from (y, t) (wt = W t), or None: step
-        rejected.
+    def step_tangent(self, cr: _Corrected, y_lin, t, wt, h):
+        """Unit tangent at the corrected point of a step of length h from (y, t) (wt = W t,
+        y_lin = y + h t the linear predictor), or None: step rejected.
 
         The chord tangent of :meth:`chord_tangent`; the step is rejected if the corrector
-        failed or went beyond 2 h from the predictor, or the tangent turned too much (or is
-        not defined).
+        failed or went beyond 2 h from the linear predictor, or the tangent turned too much
+        (or is not defined).
         """
-        if not (cr.status == "converged" and self.wnorm(cr.y - (y + h * t)) <= 2 * h):
+        if not (cr.status == "converged" and self.wnorm(cr.y - y_lin) <= 2 * h):
             return None
         t_new = self.chord_tangent(cr, t, wt, h)
         if t_new is None or float(wt.dot(t_new)) < self._COS_MAX:
@@ -618,10 +618,11 @@ class _Continuation:
         in p1, then the curve moves on (:meth:`advance`) unless it closed."""
         y, t, h = self.y, self.t, self.h
         wt = self.W * t
-        y_pred = y + h * t if self.kappa is None else y + h * t + (0.5 * h * h) * self.kappa
+        y_lin = y + h * t
+        y_pred = y_lin if self.kappa is None else y_lin + (0.5 * h * h) * self.kappa
         cr = _chord_correct(self.bs, y_pred, wt, float(wt.dot(y)) + h, self.tol,
                             self.max_corrector)
-        t_new = self.step_tangent(cr, y, t, wt, h)
+        t_new = self.step_tangent(cr, y_lin, t, wt, h)
         if t_new is None:
             self.h = h = h * 0.5
             if h < self.min_step:
