@@ -1,4 +1,4 @@
-"""The chord corrector of ``continue_hopf`` (``continuation._chord_correct``) on both kernel
+"""The chord corrector of ``continue_hopf`` (``corrector._chord_correct``) on both kernel
 paths: the residual-only evaluation against the residual of F + J, the compiled chord driver
 (:func:`aeroflutter.newton_driver.chord_driver`) against the Python loop exit by exit, and
 model B's branch and synthetic branches against the counts of the code before the corrector's
@@ -35,6 +35,7 @@ from aeroflutter.models.lb16.hopf import find_hopf_points
 from aeroflutter.models.lb16.model import LB16
 from aeroflutter.solvers.bifurcation import HopfProblem, continue_hopf, locate_hopf
 from aeroflutter.solvers.bifurcation import continuation as cont
+from aeroflutter.solvers.bifurcation import corrector as corr
 from conftest import IN_CI
 
 HAVE_CC = kernels.compiler() is not None
@@ -111,11 +112,11 @@ def _chord_pair(pr, run, y_pred, wt, target, **kw):
     """The same chord correction by the compiled driver and by the Python loop."""
     driven = run.bs
     assert driven.driver is not None
-    plain = cont._Bordered(run.resjac, run.p_fixed, run.c)      # no driver: the Python loop
+    plain = corr._Bordered(run.resjac, run.p_fixed, run.c)      # no driver: the Python loop
     assert plain.driver is None
     args = dict(tol=kw.pop("tol", TOL), max_iter=kw.pop("max_iter", 8), **kw)
-    return (cont._chord_correct(driven, y_pred.copy(), wt, target, **args),
-            cont._chord_correct(plain, y_pred.copy(), wt, target, **args))
+    return (corr._chord_correct(driven, y_pred.copy(), wt, target, **args),
+            corr._chord_correct(plain, y_pred.copy(), wt, target, **args))
 
 
 def _same(a, b):
@@ -129,8 +130,8 @@ def _same(a, b):
     if a.lu is not None:    # the driver's LU solves with SciPy's dgetrs as LAPACK's does
         e = np.zeros(len(a.y))
         e[-1] = 1.0
-        ta = cont._getrs(a.lu, a.piv, e)[0]
-        tb = cont._getrs(b.lu, b.piv, e)[0]
+        ta = corr._getrs(a.lu, a.piv, e)[0]
+        tb = corr._getrs(b.lu, b.piv, e)[0]
         assert np.max(np.abs(ta - tb)) <= 1e-9 * np.max(np.abs(tb))
 
 

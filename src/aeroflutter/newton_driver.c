@@ -210,7 +210,7 @@ CASADI_SYMBOL_EXPORT int aeroflutter_newton_size(void) { return AF_N; }
 #else  /* AF_CHORD: the chord corrector of a bordered system (continuation.py) */
 
 /* The bordered system R(y) = 0 (AF_M = AF_N - 1 equations), wt.y = target, by the chord
- * (Shamanskii) corrector of continuation._chord_correct, test for test and in the same order.
+ * (Shamanskii) corrector of corrector._chord_correct, test for test and in the same order.
  * AF_FUN: (y, data...) -> (R, J = dR/dy dense, AF_M x AF_N column-major); AF_RFUN: the same
  * inputs -> R alone. */
 

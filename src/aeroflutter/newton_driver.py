@@ -123,7 +123,7 @@ class NewtonDriver:
 
 class ChordDriver:
     """The compiled chord corrector of one bordered system (built by :func:`chord_driver`):
-    the loop of :func:`~aeroflutter.solvers.bifurcation.continuation._chord_correct` in C.
+    the loop of :func:`~aeroflutter.solvers.bifurcation.corrector._chord_correct` in C.
 
     ``driver(y_pred, data, wt, target, tol, max_iter, diverge, fix, rcond_min, halvings,
     stagnation, chord_ratio)`` (``fix`` None or the unknown held at ``target``) returns

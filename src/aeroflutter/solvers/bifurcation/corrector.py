@@ -1,0 +1,280 @@
+"""The chord (Shamanskii) corrector of a bordered system, for the pseudo-arclength steps and
+the bound points of :func:`~.continuation.continue_hopf`: the curve's augmented system
+R(y) = 0 (3n + 2 equations in 3n + 3 unknowns, :meth:`HopfProblem._aug <.problem.HopfProblem._aug>`
+with two free parameters) and one border row, wt.y = target.
+
+:class:`_Bordered` holds the evaluations bound to preallocated buffers, :func:`_chord_correct`
+the loop (in Python, or in one call of the compiled chord driver of
+:func:`aeroflutter.newton_driver.chord_driver` on the compiled path), :func:`_corrected` the
+result of an exit code for both, :func:`_bordered_tangent` the tangent from the LU.
+"""
+from __future__ import annotations
+
+import math
+from typing import NamedTuple
+
+import numpy as np
+
+from ._linalg import _RCOND_MIN, _getrf, _getrs
+from .location import _HALVINGS, _STAGNATION
+from ...newton_driver import (CONVERGED, DIVERGED, MAX_ITER, NONFINITE_CORRECTION,
+                              NONFINITE_START, NONFINITE_STEP, SINGULAR, STAGNATED)
+from .problem import _Evaluator
+
+_CHORD_RATIO = 0.25    # residual contraction above which the chord corrector refreshes J
+# The products of two vectors on the hot paths are ``a.dot(b)``, not ``a @ b``: the same BLAS
+# dot (the same value), without matmul's generalized-ufunc dispatch, which costs about as
+# much again as the dot of a few dozen values.
+
+
+class _Bordered:
+    """The augmented system of a curve at fixed (p, c), with its arclength-bordered Jacobian.
+
+    ``M`` is the (N, N) Fortran-ordered bordered matrix [J(y); w^T]: :meth:`jacobian` writes
+    J(y) into its first N - 1 rows, the caller writes the border row w. ``rhs`` is the (N,)
+    bordered residual [R(y); g]: both evaluations write R(y) into ``rhs[:-1]`` (the view
+    ``r``), the caller writes the border row's residual g into ``rhs[-1]``, and ``rhs`` is the
+    right-hand side of the corrector's back-substitution as it stands (no copy). Both CasADi
+    functions (residual and Jacobian, residual alone) are bound once, through CasADi's buffer
+    interface, to these preallocated arrays, so an evaluation costs the CasADi call and one
+    copy of y. The residual returned is ``r``, overwritten by the next evaluation: use it
+    before evaluating again.
+    """
+
+    def __init__(self, resjac: _Evaluator, p, c, driver=None):
+        self.driver = driver
+        funs = (driver.function(), driver.residual_function()) if driver else (None, None)
+        if None in funs:    # (the driver's library holds both functions, compiled)
+            funs = resjac.fun, resjac.residual_function()
+        self._fun_rj, self._fun_r = funs
+        N = self._fun_rj.size1_in(0)
+        self.N = N
+        self.M = np.zeros((N, N), order="F")
+        self.rhs = np.zeros(N)
+        self.r = self.rhs[:-1]              # R(y) of the last evaluation (a view of rhs)
+        self._y = np.zeros(N)
+        self._p = np.array(p, dtype=float)
+        self._c = np.array(c, dtype=float)
+        self.data = np.concatenate([self._p, self._c])     # the driver's data inputs (p, c)
+        self._jt = np.empty((N, N - 1))     # J^T in C order = J in CasADi's column-major order
+        self._keep = []                     # the FunctionBuffer objects must stay alive
+        self._call_rj = self._bind(self._fun_rj, (self.r, self._jt))
+        self._call_r = self._bind(self._fun_r, (self.r,))
+
+    def _bind(self, fun, outs):
+        buf, call = fun.buffer()
+        for i, a in enumerate((self._y, self._p, self._c)):
+            buf.set_arg(i, memoryview(a))
+        for i, a in enumerate(outs):
+            buf.set_res(i, memoryview(a))
+        self._keep.append(buf)
+        return call
+
+    def set_c(self, c):
+        """New normalisation vector c (2n,)."""
+        self._c[:] = c
+        self.data[self._p.size:] = c
+
+    def residual(self, y) -> np.ndarray:
+        """(N - 1,) augmented residual at y (without the arclength row), in ``r``."""
+        self._y[:] = y
+        self._call_r()
+        return self.r
+
+    def jacobian(self, y) -> np.ndarray:
+        """Residual at y, as :meth:`residual`; J(y) goes into ``M[:-1]``."""
+        self._y[:] = y
+        self._call_rj()
+        self.M[:-1] = self._jt.T
+        return self.r
+
+
+def _factor(M: np.ndarray):
+    """LU of M (LAPACK dgetrf) as (lu, piv, pivot ratio); lu None if singular or non-finite.
+
+    Same singularity test as :func:`_lu_solve` (pivot ratio <= ``_RCOND_MIN``; NaN fails it).
+    The smallest and largest pivot moduli are the ends of the sorted moduli (one NumPy call
+    for both: the same two values as ``min`` and ``max``; a NaN sorts last and fails the test).
+    """
+    lu, piv, info = _getrf(M)
+    if info > 0:
+        return None, None, 0.0
+    u = np.abs(lu.diagonal())
+    u.sort()
+    umax = u[-1]
+    ratio = float(u[0] / umax) if umax > 0 else 0.0
+    if not ratio > _RCOND_MIN:
+        return None, None, ratio
+    return lu, piv, ratio
+
+
+class _Corrected(NamedTuple):
+    """Outcome of :func:`_chord_correct`."""
+
+    y: np.ndarray                # last iterate
+    hist: tuple                  # residual 2-norm at every iterate, the predictor first
+    iters: int                   # corrections taken
+    status: str                  # as HopfPoint.status
+    message: str
+    lu: np.ndarray | None        # LU factors of [J(y_lu); wt^T] last used (None: singular)
+    piv: np.ndarray | None
+    y_lu: np.ndarray             # where that Jacobian was evaluated
+    refreshes: int               # Jacobian evaluations after the predictor's
+
+
+def _bordered_norm(r, g) -> float:
+    """sqrt(|r|^2 + g^2); inf (not an overflow warning) when a trial step's residual is
+    beyond the float range: the callers halve such a step.
+
+    ``np.vdot(r, r)`` is the BLAS dot of ``r @ r`` (the same value) without NumPy's
+    floating-point error check, which would warn on the overflow (cheaper than an
+    ``np.errstate`` block around ``r @ r``, on the corrector's every iteration).
+    """
+    return math.sqrt(float(np.vdot(r, r)) + g * g)
+
+
+def _corrected(code, y, hist, it, refreshes, rcond, lu, piv, y_lu, tol, max_iter):
+    """The :class:`_Corrected` of an exit ``code`` of the chord loop (the codes of
+    :mod:`aeroflutter.newton_driver`), for the Python loop and the compiled one alike."""
+    hist = tuple(hist)
+    res = hist[-1]
+    if code == CONVERGED:
+        return _Corrected(y, hist, it, "converged", f"converged in {it} iterations "
+                          f"({refreshes} Jacobian refreshes), residual {res:.3g} <= tol "
+                          f"{tol:.3g}", lu, piv, y_lu, refreshes)
+    if code == SINGULAR:
+        return _Corrected(y, hist, it, "singular", f"augmented Jacobian singular at "
+                          f"iteration {it} (LU pivot ratio {rcond:.2g})", None, None, y_lu,
+                          refreshes)
+    status, message = "not-converged", {
+        NONFINITE_START: "non-finite residual at the predictor",
+        NONFINITE_STEP: f"non-finite residual along the corrector step at iteration {it}",
+        DIVERGED: f"corrector diverged (residual {res:.3g} at iteration {it})",
+        STAGNATED: f"corrector stagnated at residual {res:.3g} > tol {tol:.3g} (round-off "
+                   f"floor?)",
+        MAX_ITER: f"no convergence in {max_iter} iterations (residual {res:.3g} > tol "
+                  f"{tol:.3g})",
+    }.get(code, "")
+    if code == NONFINITE_CORRECTION:
+        status, message = "singular", f"non-finite correction at iteration {it}"
+    if code == NONFINITE_START:
+        lu = piv = None
+    return _Corrected(y, hist, it, status, message, lu, piv, y_lu, refreshes)
+
+
+def _chord_correct(bs: _Bordered, y_pred, wt, target, tol, max_iter, diverge=1e3,
+                   fix=None) -> _Corrected:
+    """Chord (Shamanskii) corrector of a bordered system.
+
+    Solves R(y) = 0, wt.y = target from the predictor ``y_pred`` (a pseudo-arclength step
+    from y_k: wt = W t, target = wt.y_k + h; a point on a bound: wt = e_k, target the bound,
+    with ``fix = k``: the k-th unknown is held at ``target`` exactly, so the row's residual
+    is zero, as for Newton's method in the other unknowns). The bordered matrix [J; wt^T] is
+    evaluated and factorised at the predictor and reused: an iteration costs one
+    residual-only evaluation and one back-substitution (dgetrs). The Jacobian and its LU are
+    refreshed at the current iterate when the residual does not contract by
+    ``_CHORD_RATIO``, or when at the observed rate the remaining iterations cannot reach
+    ``tol``; after a refresh the iteration is a Newton step. Convergence is tested on the
+    true residual 2-norm of the full bordered system (R and the border row), never on the
+    update size, with :func:`_newton`'s guards: halving a step only when it gives
+    non-finite values, divergence by ``diverge``, stagnation at round-off, "singular" for a
+    singular (or non-finite) bordered Jacobian at the predictor or a refresh.
+    ``iters`` counts the corrections (back-substitutions), bounded by ``max_iter``.
+
+    Where ``bs`` has a compiled chord driver (:func:`aeroflutter.newton_driver.chord_driver`:
+    the compiled path) the whole loop is one call of it, test for test the loop below; the
+    LU there is the driver's (unblocked, LAPACK dgetf2's algorithm), so the two paths agree
+    to rounding.
+    """
+    if bs.driver is not None:
+        y, hist, it, code, refreshes, rcond, lu, piv, y_lu = bs.driver(
+            y_pred, bs.data, wt, target, tol, max_iter, diverge, fix, _RCOND_MIN, _HALVINGS,
+            _STAGNATION, _CHORD_RATIO)
+        return _corrected(code, y, hist, it, refreshes, rcond, lu, piv, y_lu, tol, max_iter)
+    M, rhs, r = bs.M, bs.rhs, bs.r
+    if fix is not None:
+        y_pred = y_pred.copy()
+        y_pred[fix] = target
+    y = y_lu = y_pred
+    bs.jacobian(y)
+    M[-1] = wt
+    g = rhs[-1] = float(wt.dot(y)) - target
+    res = _bordered_norm(r, g)
+    if not math.isfinite(res):
+        return _corrected(NONFINITE_START, y, (float("inf"),), 0, 0, 0.0, None, None, y_lu,
+                          tol, max_iter)
+    hist = [res]
+    lu, piv, rcond = _factor(M)
+    if lu is None:
+        return _corrected(SINGULAR, y, hist, 0, 0, rcond, None, None, y_lu, tol, max_iter)
+    diverged = diverge * max(res, tol)
+    # the stagnation test |step d| <= 4 eps (1 + |y|) needs |y| only where |step d| is at most
+    # 4 eps (1 + y_bound), y_bound = |y_pred| + the step lengths so far >= |y| (the triangle
+    # inequality; holding the fixed unknown only shortens a step): the same decisions
+    y_bound = math.sqrt(float(y.dot(y)))
+    refreshes = 0
+    it = 0
+    code = MAX_ITER
+    while True:
+        if res <= tol:
+            code = CONVERGED
+            break
+        if it == max_iter:
+            break
+        d, _info = _getrs(lu, piv, rhs)     # rhs = [R(y); g] as the last evaluation left it
+        dd = float(d.dot(d))
+        if not math.isfinite(dd):
+            code = NONFINITE_CORRECTION
+            break
+        step = 1.0
+        for _ in range(_HALVINGS):
+            y_try = y - d if step == 1.0 else y - step * d
+            if fix is not None:
+                y_try[fix] = target
+            bs.residual(y_try)
+            g = rhs[-1] = float(wt.dot(y_try)) - target
+            res_try = math.sqrt(float(np.vdot(r, r)) + g * g)     # _bordered_norm(r, g)
+            if math.isfinite(res_try):
+                break
+            step *= 0.5
+        else:
+            code = NONFINITE_STEP
+            break
+        y = y_try
+        it += 1
+        hist.append(res_try)
+        if res_try > diverged:
+            code = DIVERGED
+            break
+        size = step * math.sqrt(dd)
+        y_bound += size
+        if res_try > tol and size <= _STAGNATION * (1 + y_bound) \
+                and size <= _STAGNATION * (1 + math.sqrt(float(y.dot(y)))):
+            code = STAGNATED
+            break
+        rate, res = res_try / res, res_try
+        if res > tol and it < max_iter and (
+                rate > _CHORD_RATIO
+                or math.log(tol / res) / math.log(rate) > max_iter - it):
+            bs.jacobian(y)
+            M[-1] = wt
+            y_lu = y
+            refreshes += 1
+            lu, piv, rcond = _factor(M)
+            if lu is None:
+                code = SINGULAR
+                break
+    return _corrected(code, y, hist, it, refreshes, rcond, lu, piv, y_lu, tol, max_iter)
+
+
+def _bordered_tangent(lu, piv, wnorm, N, e_last=None):
+    """Unit (W-norm) solution of [J; w^T] t = e_N from LU factors, or None (non-finite/zero);
+    ``e_last`` is e_N if the caller has it (it is not overwritten)."""
+    if e_last is None:
+        e_last = np.zeros(N)
+        e_last[-1] = 1.0
+    t, info = _getrs(lu, piv, e_last)
+    nt = wnorm(t) if info == 0 else float("nan")
+    if not (nt > 0 and math.isfinite(nt)):
+        return None
+    return t / nt
