@@ -269,3 +269,51 @@ def test_synthetic_branches_keep_their_points_and_events(kernel, case):
             curve.status) == SYNTHETIC[case], curve.message
     assert all(pt.residual <= TOL for pt in curve.points)
     assert np.max(exact) <= 1e3 * TOL
+
+
+def _bruss_curve(kernel):
+    pr = brusselator(kernel)
+    hp = locate_hopf(pr, [1.0, 2.0], {"a": 1.0, "b": 1.9}, "b")
+    return pr, continue_hopf(pr, hp, ("a", "b"), {"a": (0.5, 2.0), "b": (0.0, 10.0)},
+                             step=0.1)
+
+
+def test_no_compiler_runs_the_chord_in_python_after_one_notice(kernel_cache, monkeypatch,
+                                                              capsys):
+    monkeypatch.setenv("CC", "/nonexistent/cc")
+    pr, curve = _bruss_curve("auto")
+    assert (len(curve.points), curve.status) == SYNTHETIC["bruss+"][::2]
+    assert pr._aug_chord((pr.index("a"), pr.index("b"))) is None
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and err[0].startswith("aeroflutter: no C compiler (`/nonexistent/cc`)")
+    with pytest.raises(kernels.KernelError, match="no C compiler"):
+        _bruss_curve("compiled")
+
+
+@needs_cc
+def test_chord_driver_build_failure_falls_back_with_one_notice(tmp_path, kernel_cache,
+                                                               monkeypatch, capsys):
+    """A compiler that builds the CasADi kernels and the Newton driver but fails on the chord
+    driver's source: kernel=auto runs the chord loop in Python around the compiled kernels,
+    after one notice; kernel=compiled raises KernelError naming the failure."""
+    real = kernels.compiler()[0][0]
+    cc = tmp_path / "picky-cc"
+    cc.write_text("#!/bin/sh\n"
+                  "for a in \"$@\"; do case \"$a\" in *.c) if grep -q 'define AF_CHORD' \"$a\"; "
+                  "then echo 'picky-cc: no chords' >&2; exit 3; fi;; esac; done\n"
+                  f"exec {real} \"$@\"\n")
+    cc.chmod(0o755)
+    monkeypatch.setenv("CC", str(cc))
+    pr, curve = _bruss_curve("auto")
+    assert (len(curve.points), curve.status) == SYNTHETIC["bruss+"][::2]
+    free_idx = (pr.index("a"), pr.index("b"))
+    assert pr._aug_chord(free_idx) is None and kernels.is_compiled(pr._aug(free_idx).fun)
+    err = [e for e in capsys.readouterr().err.strip().splitlines()
+           if not e.startswith("aeroflutter: compiling CasADi kernels")]
+    assert err == ["aeroflutter: compiling `cc_bruss_aug_chord` failed (picky-cc exit 3: "
+                   "picky-cc: no chords): the chord corrector runs in Python around the "
+                   "compiled kernels"]
+    _bruss_curve("auto")                                    # no second notice
+    assert capsys.readouterr().err == ""
+    with pytest.raises(kernels.KernelError, match="compiling `cc_bruss_aug_chord` failed"):
+        _bruss_curve("compiled")
