@@ -8,10 +8,14 @@ compiled fixed-point sweeps of model B), on the kernel path chosen by ``kernel``
 """
 from __future__ import annotations
 
+import ctypes
+from concurrent.futures import ThreadPoolExecutor
+
 import casadi as ca
 import numpy as np
 
-from .kernels import kernel_function
+from .kernels import check_kernel, is_compiled, kernel_function, source_function
+from .lanes import STREAM_BYTES, Unsupported, lanes_kernel
 
 
 #: total size (inputs and outputs, in values) up to which a buffer is bound once
@@ -120,21 +124,29 @@ _BATCH_SIZES_KEPT = 4
 
 
 class BatchedFunction:
-    """A one-point CasADi function evaluated at many points per call: CasADi's ``map`` (its
-    C loop over the kernel, no Python per point) into output arrays that are reused.
+    """A one-point CasADi function evaluated at many points per call, into output arrays that
+    are reused: its lanes kernel where it has one, else CasADi's ``map`` (see :attr:`route`).
 
     Parameters
     ----------
-    fun : the one-point ca.Function (dense inputs and outputs).
+    fun : the one-point ca.Function (dense inputs and outputs), or its compiled kernel.
     kernel : its kernel path (:func:`aeroflutter.kernels.kernel_function`; compiled on the
-        first call, once for every number of points: the maps are built over the kernel).
+        first call, once for every number of points).
     shared : indices of the inputs that are the same at every point (e.g. a parameter
-        vector): given once with their one-point size (repeated into the evaluator's input
-        buffer when the value differs from the last call's; the caller builds no N-column
-        copy).
-    threads : 1 (default): the points are evaluated in order in this thread; k > 1: by
-        CasADi's ``map(..., "thread")`` in k OS threads of chunks of points (each point is
-        independent: the same results bit for bit; the machine must have the cores free).
+        vector): given once with their one-point size (read in place by the lanes kernel;
+        repeated into the map's input buffer when the value differs from the last call's;
+        the caller builds no N-column copy).
+    threads : 1 (default): the points are evaluated in this thread; k > 1: in k OS threads of
+        chunks of points (lanes: k ctypes calls, which release the GIL; map: CasADi's
+        ``map(..., "thread")``). Each point is independent: the same results bit for bit; the
+        machine must have the cores free.
+
+    The route (:attr:`route`, decided on the first call or the first access): ``"lanes"``
+    when the kernel is compiled and the function can be emitted by :mod:`aeroflutter.lanes`
+    (an SX function of supported ops: W points per vector instruction, bit for bit the
+    compiled kernel's results); else ``"map"``, CasADi's map over the kernel (the ``vm``
+    path, MX functions, unsupported ops: :attr:`route_reason` says which, and, after a
+    one-line notice, a lanes library that ``kernel="auto"`` cannot build).
 
     ``batch(*inputs)`` takes each varying input as an array (size, N) (column j: point j;
     any array whose column-major layout is that, e.g. a matrix input flattened; read in
@@ -144,7 +156,7 @@ class BatchedFunction:
     and are overwritten by its next call with the same N**: copy what you keep. Reusing them
     is the point: fresh output memory costs its first touch (page faults and zeroing), which
     at 10^4 points of model B's f + J (22 MB) was about a quarter of the whole call. The
-    maps and buffers of the last few N are kept (:data:`_BATCH_SIZES_KEPT`). As a
+    buffers of the last few N are kept (:data:`_BATCH_SIZES_KEPT`). As a
     :class:`BufferedFunction`, an evaluator is state (its buffers): one per thread.
     """
 
@@ -158,29 +170,61 @@ class BatchedFunction:
         self.one = BufferedFunction(fun, kernel)      # checks dense inputs and outputs
         self.shared, self.threads = shared, int(threads)
         self._sizes: dict = {}
+        self._lanes = self._route = self._pool = None
+        self.route_reason = ""
 
-    def _mapped(self, n: int):
+    @property
+    def route(self) -> str:
+        """``"lanes"`` or ``"map"`` (see the class docstring); decided on first use."""
+        if self._route is None:
+            fun = self.one.fun                         # the kernel (compiled on first use)
+            if check_kernel(self.one.kernel) == "vm" or not is_compiled(fun):
+                self.route_reason = "the kernel runs on CasADi's virtual machine"
+            else:
+                try:
+                    self._lanes = lanes_kernel(source_function(fun), self.one.kernel)
+                except Unsupported as exc:
+                    self.route_reason = str(exc)
+                else:
+                    if self._lanes is None:
+                        self.route_reason = "the lanes library could not be built"
+            self._route = "map" if self._lanes is None else "lanes"
+        return self._route
+
+    def _kept(self, n: int, make):
+        """The buffers of ``n`` points (made by ``make(n)``), most recently used last."""
         got = self._sizes.pop(n, None)
         if got is None:
-            fun = self.one.fun                         # the kernel (compiled on first use)
-            # the plain Map / ThreadMap node (the forms with non-repeated inputs wrap it in an
-            # MX function that copies every output once more: 2.5x slower here), so a shared
-            # input is repeated into the input buffer, only when its value changes
-            m = fun.map(n, "serial") if self.threads == 1 else fun.map(n, "thread",
-                                                                        self.threads)
-            buf, ev = m.buffer()
-            ins = [np.zeros(k * n) for k in self.one.in_sizes]
-            outs = [np.zeros(r * c * n) for r, c in self.one.out_shapes]
-            for i, a in enumerate(ins):
-                buf.set_arg(i, memoryview(a))
-            for i, a in enumerate(outs):
-                buf.set_res(i, memoryview(a))
-            views = tuple(o.reshape(c * n, r).T for o, (r, c) in zip(outs, self.one.out_shapes))
-            got = (m, buf, ev, ins, views, {})
+            got = make(n)
             while len(self._sizes) >= _BATCH_SIZES_KEPT:
                 self._sizes.pop(next(iter(self._sizes)))
-        self._sizes[n] = got                           # most recently used last
+        self._sizes[n] = got
         return got
+
+    def _mapped(self, n: int):
+        fun = self.one.fun
+        # the plain Map / ThreadMap node (the forms with non-repeated inputs wrap it in an
+        # MX function that copies every output once more: 2.5x slower here), so a shared
+        # input is repeated into the input buffer, only when its value changes
+        m = fun.map(n, "serial") if self.threads == 1 else fun.map(n, "thread", self.threads)
+        buf, ev = m.buffer()
+        ins = [np.zeros(k * n) for k in self.one.in_sizes]
+        outs = [np.zeros(r * c * n) for r, c in self.one.out_shapes]
+        for i, a in enumerate(ins):
+            buf.set_arg(i, memoryview(a))
+        for i, a in enumerate(outs):
+            buf.set_res(i, memoryview(a))
+        return m, buf, ev, ins, self._views(outs, n), {}
+
+    def _laned(self, n: int):
+        one = self.one
+        ins = [None if i in self.shared else np.zeros(k * n)
+               for i, k in enumerate(one.in_sizes)]
+        outs = [np.zeros(r * c * n) for r, c in one.out_shapes]
+        return ins, outs, self._views(outs, n)
+
+    def _views(self, outs, n):
+        return tuple(o.reshape(c * n, r).T for o, (r, c) in zip(outs, self.one.out_shapes))
 
     def __call__(self, *args):
         one = self.one
@@ -204,7 +248,9 @@ class BatchedFunction:
         if n is None:
             raise ValueError(f"{one.source.name()}: every input is shared; give at least one "
                              f"per point")
-        _m, buf, ev, ins, views, last = self._mapped(n)
+        if self.route == "lanes":
+            return self._call_lanes(arrays, n)
+        _m, buf, ev, ins, views, last = self._kept(n, self._mapped)
         keep = []
         for i, (a, dest, k) in enumerate(zip(arrays, ins, one.in_sizes)):
             if i in self.shared:
@@ -222,4 +268,43 @@ class BatchedFunction:
             np.copyto(dest.reshape(a.shape, order="F") if a.ndim > 1 else dest, a)
             buf.set_arg(i, memoryview(dest))
         ev()
+        return views
+
+    def _call_lanes(self, arrays, n: int):
+        one = self.one
+        ins, outs, views = self._kept(n, self._laned)
+        flat = []                   # each input's values, point j's at j * step (kept alive)
+        for i, (a, dest) in enumerate(zip(arrays, ins)):
+            if dest is None:                            # shared: read in place, step 0
+                flat.append(np.ascontiguousarray(a.reshape(-1, order="F")))
+            elif a.flags.f_contiguous:                  # column-major: read in place
+                flat.append(a.reshape(-1, order="F"))
+            else:
+                np.copyto(dest.reshape(a.shape, order="F") if a.ndim > 1 else dest, a)
+                flat.append(dest)
+        steps = [0 if d is None else k for d, k in zip(ins, one.in_sizes)]
+        out_sizes = [o.size // n for o in outs]
+        # chunks of whole blocks, one per thread (the last takes the rest)
+        k = min(self.threads, -(-n // self._lanes.width))
+        per = -(-n // k // self._lanes.width) * self._lanes.width
+        chunks = [(lo, min(lo + per, n)) for lo in range(0, n, per)]
+        calls = []
+        for lo, hi in chunks:
+            arg = (ctypes.c_void_p * len(flat))(*(a.ctypes.data + 8 * lo * s
+                                                  for a, s in zip(flat, steps)))
+            res = (ctypes.c_void_p * len(outs))(*(o.ctypes.data + 8 * lo * s
+                                                  for o, s in zip(outs, out_sizes)))
+            stream = int(8 * (hi - lo) * sum(out_sizes) >= STREAM_BYTES)
+            calls.append((hi - lo, arg, (ctypes.c_longlong * len(steps))(*steps), res, stream))
+        run = self._lanes.run
+        if len(calls) == 1:
+            run(*calls[0])
+        else:
+            if self._pool is None:
+                self._pool = ThreadPoolExecutor(self.threads - 1,
+                                                thread_name_prefix="aeroflutter-lanes")
+            done = [self._pool.submit(run, *c) for c in calls[1:]]
+            run(*calls[0])
+            for d in done:
+                d.result()
         return views

@@ -71,6 +71,7 @@ _LOADED: dict = {}          # cache key -> loaded ca.external (one load per proc
 _NOTICED: set = set()       # causes already announced on stderr
 _COMPILER: dict = {}        # $CC value -> (argv, identity) or None
 _DIGESTS = weakref.WeakKeyDictionary()  # function -> digest of its C source (None: external)
+_SOURCES: dict = {}         # id of a loaded kernel -> (kernel, the function it was built from)
 
 
 class KernelError(RuntimeError):
@@ -150,16 +151,27 @@ def kernel_function(fun: ca.Function, kernel=None) -> ca.Function:
             return fun          # it calls compiled kernels already (e.g. the map of one)
     else:
         digest = text = ""
-    return compiled_library(fun.name(), digest, lambda: text or _source(fun),
-                            lambda so: _load(fun, so), kernel, fun,
-                            "CasADi functions that fail to compile run on its virtual machine")
+    out = compiled_library(fun.name(), digest, lambda: text or _source(fun),
+                           lambda so: _load(fun, so), kernel, fun,
+                           "CasADi functions that fail to compile run on its virtual machine")
+    if out is not fun:
+        _SOURCES[id(out)] = (out, fun)
+    return out
+
+
+def source_function(fun: ca.Function) -> ca.Function:
+    """The function a compiled kernel of :func:`kernel_function` was built from (its C is
+    generated from that function's algorithm), else ``fun`` itself."""
+    got = _SOURCES.get(id(fun))
+    return got[1] if got is not None and got[0] is fun else fun
 
 
 def compiled_library(name: str, digest: str, source, load, kernel: str, fallback,
-                     then: str):
+                     then: str, cflags: tuple = CFLAGS):
     """What ``load(path)`` makes of the shared library built from C source ``source()``
     (digest ``digest``: its SHA-256, the cache key with the CasADi version, the compiler
-    and :data:`CFLAGS`), from this process's loaded libraries, the cache or a fresh build.
+    and ``cflags``, by default :data:`CFLAGS`), from this process's loaded libraries, the
+    cache or a fresh build.
 
     ``load`` returns None when the library is not what it should be (the entry is then
     rebuilt). Where the library cannot be had (no compiler, a failed build), ``kernel="auto"``
@@ -174,12 +186,12 @@ def compiled_library(name: str, digest: str, source, load, kernel: str, fallback
         return _fallback(kernel, fallback, "no-compiler", f"no C compiler (`{cc_name}`) found",
                          "CasADi functions run on its virtual machine (kernel=vm); install "
                          "gcc for compiled kernels")
-    key = hashlib.sha256("\0".join((digest, ca.__version__, cc[1], " ".join(CFLAGS)))
+    key = hashlib.sha256("\0".join((digest, ca.__version__, cc[1], " ".join(cflags)))
                          .encode()).hexdigest()[:32]
     if key in _LOADED:
         return _LOADED[key]
     try:
-        out = _load_or_build(name, source, load, key, cc[0])
+        out = _load_or_build(name, source, load, key, cc[0], cflags)
     except _BuildError as exc:
         return _fallback(kernel, fallback, f"compile-failed-{then}",
                          f"compiling `{name}` failed ({exc})", then)
@@ -246,7 +258,7 @@ def _load(fun: ca.Function, so: Path):
     return ext if same else None
 
 
-def _load_or_build(name: str, source, load, key: str, cc: list):
+def _load_or_build(name: str, source, load, key: str, cc: list, cflags: tuple):
     root = cache_dir()
     try:
         root.mkdir(parents=True, exist_ok=True)
@@ -272,7 +284,7 @@ def _load_or_build(name: str, source, load, key: str, cc: list):
                     p.unlink(missing_ok=True)
             notice("compiling", f"compiling CasADi kernels with {Path(cc[0]).name} (first use; "
                                 f"cached in {root})")
-            _build(source(), so, meta, cc, root)
+            _build(source(), so, meta, cc, root, cflags)
             ext = load(so)
             if ext is None:
                 raise _BuildError(f"the library {so.name} just built does not load")
@@ -373,12 +385,12 @@ def _unlock(fh, held) -> None:
         held.unlink(missing_ok=True)
 
 
-def _build(source: str, so: Path, meta: Path, cc: list, root: Path) -> None:
+def _build(source: str, so: Path, meta: Path, cc: list, root: Path, cflags: tuple) -> None:
     with tempfile.TemporaryDirectory(dir=root, prefix=".build-") as tmp:
         c_file, lib = Path(tmp) / f"{so.stem}.c", Path(tmp) / so.name
         c_file.write_text(source)
         try:
-            res = subprocess.run([*cc, *CFLAGS, "-o", str(lib), str(c_file), "-lm"],
+            res = subprocess.run([*cc, *cflags, "-o", str(lib), str(c_file), "-lm"],
                                  capture_output=True, text=True)
         except OSError as exc:
             raise _BuildError(f"{cc[0]}: {exc.strerror}") from None
