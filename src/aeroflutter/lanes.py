@@ -57,8 +57,12 @@ W = 4
 TARGETS = ("avx512f", "avx2", "default")
 #: compiler flags of the library (part of the cache key): no contraction, no fast-math (see
 #: the module docstring); -O3 unrolls the lane loops (at -O2 each gather and each libm
-#: result goes through memory lane by lane: 1.6x slower)
-CFLAGS = ("-O3", "-ffp-contract=off", "-Wno-psabi", "-shared", "-fPIC")
+#: result goes through memory lane by lane: 1.6x slower); fmin and fmax not as built-ins:
+#: GCC takes them for commutative and may swap their operands, which changes the sign of a
+#: zero result (glibc's fmin(-0., 0.) is +0., fmin(0., -0.) is -0.), while the scalar kernel
+#: calls them through CasADi's helpers, operands in order
+CFLAGS = ("-O3", "-ffp-contract=off", "-fno-builtin-fmin", "-fno-builtin-fmax", "-Wno-psabi",
+          "-shared", "-fPIC")
 #: outputs of at least this many bytes per call (per thread) are written with streaming
 #: stores: beyond a core's L2 cache (1 MiB here) they would not stay cached for the caller
 #: anyway, and a plain store first reads the line it writes
@@ -240,7 +244,7 @@ def emit(fun: ca.Function, name: str) -> str:
             body.append(f"w{r[0]} = {kept[key]};")
     sizes = [fun.nnz_out(i) for i in range(fun.n_out())]
     attr = ("__attribute__((target_clones(" + ", ".join(f'"{t}"' for t in TARGETS) + ")))\n"
-            if platform.machine() in ("x86_64", "AMD64") else "")
+            if TARGETS and platform.machine() in ("x86_64", "AMD64") else "")
     work = [f"w{i}" for i in range(max(fun.sz_w(), 1))] + sorted(set(kept.values()))
     return (_PRELUDE.format(name=fun.name(), W=W)
             + "".join(_LANE1.format(f=f) for f in sorted(lanes1))
