@@ -519,14 +519,17 @@ def bench_jax(results):
                     2000, 10),
          "J": turns(lambda: our_J(x_hopf, p_hopf), lambda: jJ(xj, pj).block_until_ready(),
                     2000, 10)}
-    # batched: ours through BatchedFunction (CasADi's map over the compiled kernel into
-    # reused output buffers), one thread as JAX's CPU vmap (XLA runs it in one thread); the
-    # same in 2 threads (CasADi's thread map) for the record, not in the JAX ratios. Each
-    # side gets its inputs in its own layout before the timing (JAX: device_put; ours:
-    # Fortran order, each point's values contiguous)
+    # batched: ours through BatchedFunction (its route: the lanes kernel, aeroflutter.lanes,
+    # W points per vector instruction into reused output buffers), one thread as JAX's CPU
+    # vmap (XLA runs it in one thread); the same in 2 threads for the record, not in the JAX
+    # ratios; and, for the record, CasADi's serial map over the compiled one-point kernel
+    # (the route before the lanes kernel) and a plain fill of the output buffers (the floor
+    # of writing 22 MB at 1e4 points). Each side gets its inputs in its own layout before the
+    # timing (JAX: device_put; ours: Fortran order, each point's values contiguous)
     batch_rate, batch_rate_2 = 0.0, 0.0
     ours_1 = BatchedFunction(fj, "compiled")
     ours_2 = BatchedFunction(fj, "compiled", threads=2)
+    results["fj_batch_route"] = ours_1.route
     for n, key in ((10_000, "1e4"), (100_000, "1e5")):
         X = x_hopf[:, None] + 0.01 * rng.standard_normal((16, n))
         X[[9, 11]] = np.abs(X[[9, 11]])
@@ -542,12 +545,20 @@ def bench_jax(results):
                                                                         np.abs(Jj[k]).max())
             if not max(dF, dJ) <= JAX_CHECK_RTOL:
                 raise RuntimeError(f"batched f + J differ from JAX by {max(dF, dJ):.2e}")
+        casadi_map = _casadi_map(fj, n, Xf, Pf)
+        if not all(np.array_equal(a, b) for a, b in zip(casadi_map(), ours_1(Xf, Pf))):
+            raise RuntimeError("the lanes kernel differs from CasADi's map")
+        Fo, Jo = ours_1(Xf, Pf)
         rounds = 20 if n <= 10_000 else 6
         t_o, t_j = turns(lambda: ours_1(Xf, Pf),
                          lambda: [a.block_until_ready() for a in jbatch(Xj, Pj)], 1, rounds)
         t_o2 = min(_best(lambda: ours_2(Xf, Pf), 1)[0] for _ in range(rounds))
+        t_map = min(_best(casadi_map, 1)[0] for _ in range(rounds))
+        t_fill = min(_best(lambda: (Fo.fill(0.0), Jo.fill(0.0)), 1)[0] for _ in range(rounds))
         t[f"batch_{key}"] = (t_o, t_j)
         results[f"ours_fj_batch_{key}_threads2_seconds"] = t_o2
+        results[f"ours_fj_batch_{key}_casadi_map_seconds"] = t_map
+        results[f"fj_batch_{key}_output_fill_seconds"] = t_fill
         batch_rate = max(batch_rate, n / t_o)
         batch_rate_2 = max(batch_rate_2, n / t_o2)
 
@@ -623,8 +634,12 @@ def bench_jax(results):
         unit, scale = ("us", 1e6) if ours < 1e-3 else ("ms", 1e3)
         print(f"vs JAX: {label:26s} ours {ours * scale:9.2f} {unit}, JAX {theirs * scale:9.2f} "
               f"{unit}: JAX/ours {theirs / ours:6.2f}x (target >= 2x: {theirs / ours >= 2})")
-    print(f"vs JAX: f + J batched {batch_rate:.3g} points/s in one thread (target >= 1e6: "
-          f"{batch_rate >= 1e6}), {batch_rate_2:.3g} in 2 threads; agreement {worst:.1e}; "
+    print(f"vs JAX: f + J batched ({results['fj_batch_route']} route) {batch_rate:.3g} "
+          f"points/s in one thread (target >= 1e6: {batch_rate >= 1e6}), {batch_rate_2:.3g} "
+          f"in 2 threads; CasADi's map at 1e4 "
+          f"{results['ours_fj_batch_1e4_casadi_map_seconds'] * 1e3:.2f} ms, a fill of the "
+          f"outputs {results['fj_batch_1e4_output_fill_seconds'] * 1e3:.2f} ms; "
+          f"agreement {worst:.1e}; "
           f"Hopf mu {hp['mu']:.12f} "
           f"({hp.iterations} vs {int(itj)} Newton steps, mu rel diff {mu_rel:.1e}; Newton "
           f"{'compiled' if results['vs_jax_hopf_newton_compiled'] else 'in Python'}); "
@@ -632,6 +647,24 @@ def bench_jax(results):
           f"(JAX/ours {cold_j / cold_o_cc:.2f}x), on the VM {cold_o_vm:.2f} s; "
           f"warm Hopf through locate_hopf's defaults (eigenvalues, rates) "
           f"{t_hp_default * 1e3:.2f} ms")
+
+
+def _casadi_map(fun, n, *inputs):
+    """``fun``'s serial CasADi map at n points through its buffer, reading the Fortran-ordered
+    ``inputs`` in place into outputs of its own (the map shape, points side by side):
+    BatchedFunction's "map" route, for the record."""
+    m = fun.map(n, "serial")
+    buf, ev = m.buffer()
+    outs = [np.zeros((m.size1_out(i), m.size2_out(i)), order="F") for i in range(m.n_out())]
+    for i, a in enumerate(inputs):
+        buf.set_arg(i, memoryview(a.reshape(-1, order="F")))
+    for i, o in enumerate(outs):
+        buf.set_res(i, memoryview(o.reshape(-1, order="F")))
+
+    def call():
+        ev()
+        return outs
+    return call
 
 
 def _typed_pitchplunge(a, x, r2, mu, sigma):

@@ -14,7 +14,7 @@ from concurrent.futures import ThreadPoolExecutor
 import casadi as ca
 import numpy as np
 
-from .kernels import check_kernel, is_compiled, kernel_function, source_function
+from .kernels import check_kernel, kernel_function, source_function
 from .lanes import STREAM_BYTES, Unsupported, lanes_kernel
 
 
@@ -144,9 +144,11 @@ class BatchedFunction:
     The route (:attr:`route`, decided on the first call or the first access): ``"lanes"``
     when the kernel is compiled and the function can be emitted by :mod:`aeroflutter.lanes`
     (an SX function of supported ops: W points per vector instruction, bit for bit the
-    compiled kernel's results); else ``"map"``, CasADi's map over the kernel (the ``vm``
-    path, MX functions, unsupported ops: :attr:`route_reason` says which, and, after a
-    one-line notice, a lanes library that ``kernel="auto"`` cannot build).
+    compiled kernel's results; the one-point kernel itself is then not compiled); else
+    ``"map"``, CasADi's map over the kernel (the ``vm`` path, MX functions, unsupported ops,
+    a compiled kernel not built by :func:`~aeroflutter.kernels.kernel_function`:
+    :attr:`route_reason` says which, and, after a one-line notice, a lanes library that
+    ``kernel="auto"`` cannot build).
 
     ``batch(*inputs)`` takes each varying input as an array (size, N) (column j: point j;
     any array whose column-major layout is that, e.g. a matrix input flattened; read in
@@ -177,12 +179,15 @@ class BatchedFunction:
     def route(self) -> str:
         """``"lanes"`` or ``"map"`` (see the class docstring); decided on first use."""
         if self._route is None:
-            fun = self.one.fun                         # the kernel (compiled on first use)
-            if check_kernel(self.one.kernel) == "vm" or not is_compiled(fun):
-                self.route_reason = "the kernel runs on CasADi's virtual machine"
+            # the lanes library is built from the function's algorithm (the one a compiled
+            # kernel given here was built from); the one-point kernel is compiled only for
+            # the map route
+            if check_kernel(self.one.kernel) == "vm":
+                self.route_reason = "the kernel path is CasADi's virtual machine"
             else:
                 try:
-                    self._lanes = lanes_kernel(source_function(fun), self.one.kernel)
+                    self._lanes = lanes_kernel(source_function(self.one.source),
+                                               self.one.kernel)
                 except Unsupported as exc:
                     self.route_reason = str(exc)
                 else:
