@@ -662,8 +662,8 @@ def _casadi_map(fun, n, *inputs):
         buf.set_res(i, memoryview(o.reshape(-1, order="F")))
 
     def call():
-        ev()
-        return outs
+        ev()            # the buffer `buf` (and the map) must outlive its evaluator
+        return outs if buf is not None and m is not None else None
     return call
 
 

@@ -222,11 +222,26 @@ class BatchedFunction:
         return m, buf, ev, ins, self._views(outs, n), {}
 
     def _laned(self, n: int):
-        one = self.one
+        """Buffers of n points for the lanes kernel and its calls: one per thread, each a
+        chunk of whole blocks of points (the last takes the rest), with its ctypes arrays of
+        addresses (the inputs' set at each call) and steps."""
+        one, width = self.one, self._lanes.width
         ins = [None if i in self.shared else np.zeros(k * n)
                for i, k in enumerate(one.in_sizes)]
         outs = [np.zeros(r * c * n) for r, c in one.out_shapes]
-        return ins, outs, self._views(outs, n)
+        steps = [0 if d is None else k for d, k in zip(ins, one.in_sizes)]
+        sizes = [r * c for r, c in one.out_shapes]
+        k = min(self.threads, -(-n // width))
+        per = -(-n // k // width) * width
+        calls = []
+        for lo in range(0, n, per):
+            hi = min(lo + per, n)
+            res = (ctypes.c_void_p * len(outs))(*(o.ctypes.data + 8 * lo * m
+                                                  for o, m in zip(outs, sizes)))
+            calls.append([hi - lo, (ctypes.c_void_p * len(ins))(),
+                          (ctypes.c_longlong * len(steps))(*steps), res,
+                          int(8 * (hi - lo) * sum(sizes) >= STREAM_BYTES), lo])
+        return ins, outs, self._views(outs, n), steps, calls
 
     def _views(self, outs, n):
         return tuple(o.reshape(c * n, r).T for o, (r, c) in zip(outs, self.one.out_shapes))
@@ -276,40 +291,31 @@ class BatchedFunction:
         return views
 
     def _call_lanes(self, arrays, n: int):
-        one = self.one
-        ins, outs, views = self._kept(n, self._laned)
+        ins, _outs, views, steps, calls = self._kept(n, self._laned)
         flat = []                   # each input's values, point j's at j * step (kept alive)
-        for i, (a, dest) in enumerate(zip(arrays, ins)):
+        for a, dest in zip(arrays, ins):
             if dest is None:                            # shared: read in place, step 0
-                flat.append(np.ascontiguousarray(a.reshape(-1, order="F")))
+                a = a.reshape(-1, order="F")
+                flat.append(a if a.flags.c_contiguous else np.ascontiguousarray(a))
             elif a.flags.f_contiguous:                  # column-major: read in place
                 flat.append(a.reshape(-1, order="F"))
             else:
                 np.copyto(dest.reshape(a.shape, order="F") if a.ndim > 1 else dest, a)
                 flat.append(dest)
-        steps = [0 if d is None else k for d, k in zip(ins, one.in_sizes)]
-        out_sizes = [o.size // n for o in outs]
-        # chunks of whole blocks, one per thread (the last takes the rest)
-        k = min(self.threads, -(-n // self._lanes.width))
-        per = -(-n // k // self._lanes.width) * self._lanes.width
-        chunks = [(lo, min(lo + per, n)) for lo in range(0, n, per)]
-        calls = []
-        for lo, hi in chunks:
-            arg = (ctypes.c_void_p * len(flat))(*(a.ctypes.data + 8 * lo * s
-                                                  for a, s in zip(flat, steps)))
-            res = (ctypes.c_void_p * len(outs))(*(o.ctypes.data + 8 * lo * s
-                                                  for o, s in zip(outs, out_sizes)))
-            stream = int(8 * (hi - lo) * sum(out_sizes) >= STREAM_BYTES)
-            calls.append((hi - lo, arg, (ctypes.c_longlong * len(steps))(*steps), res, stream))
+        addresses = [a.ctypes.data for a in flat]
+        for c in calls:
+            arg, lo = c[1], c[5]
+            for i, (address, step) in enumerate(zip(addresses, steps)):
+                arg[i] = address + 8 * lo * step
         run = self._lanes.run
         if len(calls) == 1:
-            run(*calls[0])
+            run(*calls[0][:5])
         else:
             if self._pool is None:
                 self._pool = ThreadPoolExecutor(self.threads - 1,
                                                 thread_name_prefix="aeroflutter-lanes")
-            done = [self._pool.submit(run, *c) for c in calls[1:]]
-            run(*calls[0])
+            done = [self._pool.submit(run, *c[:5]) for c in calls[1:]]
+            run(*calls[0][:5])
             for d in done:
                 d.result()
         return views
