@@ -49,8 +49,8 @@ import casadi as ca
 from . import kernels
 
 #: points per vector: 4 doubles, one AVX2 register (two SSE2 ones). Measured here (Zen 4, f + J
-#: of model B at 10^4 points, docs/performance.md): W = 4 the fastest, W = 8 15 % slower,
-#: W = 2 (SSE2) 15-20 % slower: the libm calls and the output stores, not the arithmetic, set
+#: of model B at 10^4 points, docs/performance.md): W = 4 the fastest, W = 8 about 15 % slower,
+#: W = 2 (SSE2) about 15 % slower: the libm calls and the output stores, not the arithmetic, set
 #: the pace
 W = 4
 #: the ISA levels compiled on x86-64 (GCC ``target_clones``; the loader picks one per CPU)
@@ -204,6 +204,9 @@ def emit(fun: ca.Function, name: str) -> str:
     for op, *_rest in code:
         if op not in OPS and op not in (op_input, op_output, op_const):
             raise Unsupported(f"`{fun.name()}` uses {names.get(op, op)}, which is not emitted")
+    written = {tuple(r) for op, _a, r, _c in code if op == op_output}
+    if len(written) != sum(fun.nnz_out(i) for i in range(fun.n_out())):
+        raise Unsupported(f"`{fun.name()}` does not write every output value")
 
     def numbered():
         """Each instruction with the value numbers of its operands (a value: one
