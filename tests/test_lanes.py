@@ -175,6 +175,24 @@ def test_every_isa_clone_gives_the_same_bits(monkeypatch):
             assert np.array_equal(_bits(g), _bits(r))
 
 
+def test_a_compiled_kernel_given_takes_the_lanes_route_of_its_source(kernel_cache):
+    """Callers that hold the compiled kernel (model B's eq. (22) scan) get its source's lanes
+    kernel; an external loaded otherwise has no algorithm at hand and keeps the map."""
+    fun, _ops = _every_op()
+    X, p = _special_pairs(50), np.array([0.75, -2.0])
+    ext = kernels.kernel_function(fun, "compiled")
+    assert kernels.is_compiled(ext) and kernels.source_function(ext) is fun
+    b = BatchedFunction(ext, "compiled", shared=[1])
+    got = [o.copy() for o in b(X, p)]
+    assert b.route == "lanes"
+    (so,) = kernel_cache.glob(f"{fun.name()}-*.so")      # the scalar kernel's library
+    other = BatchedFunction(ca.external(fun.name(), str(so)), "compiled", shared=[1])
+    out = other(X, p)
+    assert other.route == "map" and "External" in other.route_reason
+    for g, o, r in zip(got, out, _map_reference(fun, [X, p], (1,), 50)):
+        assert np.array_equal(_bits(g), _bits(r)) and np.array_equal(_bits(o), _bits(r))
+
+
 # -- the routes not taken -----------------------------------------------------------------------
 def test_unsupported_functions_keep_the_map_with_the_same_results():
     x, p = ca.SX.sym("x", 2), ca.SX.sym("p")
