@@ -19,12 +19,18 @@ import casadi as ca
 import numpy as np
 import pytest
 
-from aeroflutter import kernels, lanes
+from aeroflutter import casadi_buffers, kernels, lanes
 from aeroflutter.casadi_buffers import BatchedFunction
 from test_kernels import needs_cc
 
 pytestmark = needs_cc
 SIZES = (1, lanes.W - 1, lanes.W, lanes.W + 1, 1003)
+
+
+@pytest.fixture(autouse=True)
+def every_batch_on_the_lanes_route(monkeypatch):
+    """The lanes kernel at every size here (small batches take the map by default)."""
+    monkeypatch.setattr(casadi_buffers, "LANES_MIN_POINTS", 1)
 
 
 def _bits(a):
@@ -231,6 +237,20 @@ def test_build_failure_auto_notice_and_map_compiled_error(kernel_cache, monkeypa
         BatchedFunction(fun, "compiled", shared=[1])(X, p)
 
 
+def test_small_batches_take_the_map_and_build_no_lanes_library(kernel_cache, monkeypatch):
+    monkeypatch.setattr(casadi_buffers, "LANES_MIN_POINTS", 64)
+    fun, _ops = _every_op()
+    p = np.array([0.75, -2.0])
+    b = BatchedFunction(fun, "compiled", shared=[1])
+    small = [o.copy() for o in b(_special_pairs(63), p)]
+    assert not list(kernel_cache.glob("*_lanes-*.so"))
+    big = [o.copy() for o in b(_special_pairs(64), p)]
+    assert b.route == "lanes" and len(list(kernel_cache.glob("*_lanes-*.so"))) == 1
+    for got, n in ((small, 63), (big, 64)):
+        for g, r in zip(got, _map_reference(fun, [_special_pairs(n), p], (1,), n)):
+            assert np.array_equal(_bits(g), _bits(r))
+
+
 def test_a_second_process_reuses_the_cache_entry(kernel_cache, tmp_path):
     code = textwrap.dedent("""
         import numpy as np, casadi as ca
@@ -238,7 +258,7 @@ def test_a_second_process_reuses_the_cache_entry(kernel_cache, tmp_path):
         x, p = ca.SX.sym("x", 2), ca.SX.sym("p")
         f = ca.Function("test_lanes_reuse", [x, p], [ca.sin(x) * p, ca.sqrt(x[0]) + x[1]])
         b = BatchedFunction(f, "compiled", shared=[1])
-        out = b(np.arange(10.0).reshape(2, 5), 0.5)
+        out = b(np.arange(200.0).reshape(2, 100), 0.5)
         print(b.route, float(out[0].sum() + out[1].sum()).hex())
     """)
     env = {"AEROFLUTTER_CACHE": str(kernel_cache), "PATH": "/usr/bin:/bin"}

@@ -121,6 +121,12 @@ class BufferedFunction:
 
 #: mapped sizes a :class:`BatchedFunction` keeps (its map and buffers) at once
 _BATCH_SIZES_KEPT = 4
+#: batches of fewer points go through CasADi's map even where a lanes kernel can be had: the
+#: lanes library costs seconds to build once (1 s for model B's eq. (22) residual, 7 s for
+#: its fast fixed-point step), repaid only by many points (measured per call, lanes against
+#: map: 16 against 18 us at 8 points, 21 against 41 us at 64, 87 against 331 us at 1000 for
+#: the residual; 26 against 34, 90 against 146 and 1160 against 1904 us for the fast step)
+LANES_MIN_POINTS = 64
 
 
 class BatchedFunction:
@@ -141,10 +147,12 @@ class BatchedFunction:
         ``map(..., "thread")``). Each point is independent: the same results bit for bit; the
         machine must have the cores free.
 
-    The route (:attr:`route`, decided on the first call or the first access): ``"lanes"``
+    The route of a batch of at least :data:`LANES_MIN_POINTS` points (:attr:`route`, decided
+    on the first such call or the first access; smaller batches take the map): ``"lanes"``
     when the kernel is compiled and the function can be emitted by :mod:`aeroflutter.lanes`
     (an SX function of supported ops: W points per vector instruction, bit for bit the
-    compiled kernel's results; the one-point kernel itself is then not compiled); else
+    compiled kernel's results, so the route never shows in a result; the one-point kernel is
+    compiled only for the map route); else
     ``"map"``, CasADi's map over the kernel (the ``vm`` path, MX functions, unsupported ops,
     a compiled kernel not built by :func:`~aeroflutter.kernels.kernel_function`:
     :attr:`route_reason` says which, and, after a one-line notice, a lanes library that
@@ -177,11 +185,11 @@ class BatchedFunction:
 
     @property
     def route(self) -> str:
-        """``"lanes"`` or ``"map"`` (see the class docstring); decided on first use."""
+        """``"lanes"`` or ``"map"``: the route of a batch of at least
+        :data:`LANES_MIN_POINTS` points (see the class docstring)."""
         if self._route is None:
             # the lanes library is built from the function's algorithm (the one a compiled
-            # kernel given here was built from); the one-point kernel is compiled only for
-            # the map route
+            # kernel given here was built from)
             if check_kernel(self.one.kernel) == "vm":
                 self.route_reason = "the kernel path is CasADi's virtual machine"
             else:
@@ -268,7 +276,7 @@ class BatchedFunction:
         if n is None:
             raise ValueError(f"{one.source.name()}: every input is shared; give at least one "
                              f"per point")
-        if self.route == "lanes":
+        if n >= LANES_MIN_POINTS and self.route == "lanes":
             return self._call_lanes(arrays, n)
         _m, buf, ev, ins, views, last = self._kept(n, self._mapped)
         keep = []
