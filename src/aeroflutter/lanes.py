@@ -33,9 +33,9 @@ the running CPU supports, so a cache entry shared between machines (e.g. over NF
 an instruction the CPU lacks. On another architecture it is compiled for the baseline only;
 the architecture is part of the cache digest (:func:`digest_of`).
 
-Used by :class:`aeroflutter.casadi_buffers.BatchedFunction` on the compiled kernel path;
-docs/performance.md ("f + J batched") has the timings behind :data:`W`, :data:`TARGETS` and
-:data:`STREAM_BYTES`.
+Used by :class:`aeroflutter.casadi_buffers.BatchedFunction` on the compiled kernel path (for
+batches of at least ``LANES_MIN_POINTS`` points); docs/performance.md ("The lanes kernel")
+has the timings behind :data:`W`, :data:`TARGETS`, :data:`CFLAGS` and :data:`STREAM_BYTES`.
 """
 from __future__ import annotations
 
