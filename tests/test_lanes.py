@@ -212,6 +212,11 @@ def test_unsupported_functions_keep_the_map_with_the_same_results():
         assert b.route == "map" and why in b.route_reason
         ref = _map_reference(fun, [X, np.array([0.5])], (1,), 11)[0]
         assert np.array_equal(_bits(out), _bits(ref))
+    big = ca.SX.sym("x", 300)
+    huge = ca.Function("test_lanes_huge", [big, p], [ca.densify(ca.jacobian(ca.sin(big) * p,
+                                                                              big))])
+    b = BatchedFunction(huge, "compiled", shared=[1])
+    assert b.route == "map" and "MiB of stack" in b.route_reason
     vm = BatchedFunction(_every_op()[0], "vm", shared=[1])
     vm(_special_pairs(5), [0.0, 1.0])
     assert vm.route == "map" and "virtual machine" in vm.route_reason

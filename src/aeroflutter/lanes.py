@@ -63,6 +63,9 @@ TARGETS = ("avx512f", "avx2", "default")
 #: calls them through CasADi's helpers, operands in order
 CFLAGS = ("-O3", "-ffp-contract=off", "-fno-builtin-fmin", "-fno-builtin-fmax", "-Wno-psabi",
           "-shared", "-fPIC")
+#: the most stack a block may take (its work vectors and its outputs, W values each): a
+#: bigger function is not emitted (a thread's stack is 8 MiB by default on Linux)
+STACK_BYTES = 2 << 20
 #: outputs of at least this many bytes per call (per thread) are written with streaming
 #: stores: beyond a core's L2 cache (1 MiB here) they would not stay cached for the caller
 #: anyway, and a plain store first reads the line it writes
@@ -246,9 +249,12 @@ def emit(fun: ca.Function, name: str) -> str:
                 body.append(f"{kept[key]} = lane_{f}({args});")
             body.append(f"w{r[0]} = {kept[key]};")
     sizes = [fun.nnz_out(i) for i in range(fun.n_out())]
+    work = [f"w{i}" for i in range(max(fun.sz_w(), 1))] + sorted(set(kept.values()))
+    if 8 * W * (len(work) + sum(sizes)) > STACK_BYTES:
+        raise Unsupported(f"`{fun.name()}` needs more than {STACK_BYTES >> 20} MiB of stack "
+                          f"per block")
     attr = ("__attribute__((target_clones(" + ", ".join(f'"{t}"' for t in TARGETS) + ")))\n"
             if TARGETS and platform.machine() in ("x86_64", "AMD64") else "")
-    work = [f"w{i}" for i in range(max(fun.sz_w(), 1))] + sorted(set(kept.values()))
     return (_PRELUDE.format(name=fun.name(), W=W)
             + "".join(_LANE1.format(f=f) for f in sorted(lanes1))
             + "".join(_LANE2.format(f=f) for f in sorted(lanes2))
