@@ -24,8 +24,9 @@ floats (their exact bits, -0 included); every libm function (sin, cos, exp, atan
 fmin, ...) is called lane by lane, the same function of the same libm as the scalar kernel.
 The library is compiled with :data:`CFLAGS`: ``-ffp-contract=off`` (no fused multiply-add,
 as :data:`aeroflutter.kernels.CFLAGS`) and no fast-math. Functions that are not an
-``SXFunction``, have free variables, sparse outputs or an op outside :data:`OPS` are not
-emitted (:class:`Unsupported`); their callers keep CasADi's map.
+``SXFunction``, have free variables, sparse outputs, an op outside :data:`OPS` or a block
+larger than :data:`STACK_BYTES` are not emitted (:class:`Unsupported`); their callers keep
+CasADi's map.
 
 **One library for every x86-64 CPU.** The kernel function carries GCC's ``target_clones``
 (:data:`TARGETS`): it is compiled once per ISA level and the dynamic loader picks the clone
