@@ -8,10 +8,14 @@ compiled fixed-point sweeps of model B), on the kernel path chosen by ``kernel``
 """
 from __future__ import annotations
 
+import ctypes
+from concurrent.futures import ThreadPoolExecutor
+
 import casadi as ca
 import numpy as np
 
-from .kernels import kernel_function
+from .kernels import check_kernel, kernel_function, source_function
+from .lanes import STREAM_BYTES, Unsupported, lanes_kernel
 
 
 #: total size (inputs and outputs, in values) up to which a buffer is bound once
@@ -117,24 +121,42 @@ class BufferedFunction:
 
 #: mapped sizes a :class:`BatchedFunction` keeps (its map and buffers) at once
 _BATCH_SIZES_KEPT = 4
+#: batches of fewer points go through CasADi's map even where a lanes kernel can be had: the
+#: lanes library costs seconds to build once (1 s for model B's eq. (22) residual, 7 s for
+#: its fast fixed-point step), repaid only by many points (measured per call, lanes against
+#: map: 16 against 18 us at 8 points, 21 against 41 us at 64, 87 against 331 us at 1000 for
+#: the residual; 26 against 34, 90 against 146 and 1160 against 1904 us for the fast step)
+LANES_MIN_POINTS = 64
 
 
 class BatchedFunction:
-    """A one-point CasADi function evaluated at many points per call: CasADi's ``map`` (its
-    C loop over the kernel, no Python per point) into output arrays that are reused.
+    """A one-point CasADi function evaluated at many points per call, into output arrays that
+    are reused: its lanes kernel where it has one, else CasADi's ``map`` (see :attr:`route`).
 
     Parameters
     ----------
-    fun : the one-point ca.Function (dense inputs and outputs).
+    fun : the one-point ca.Function (dense inputs and outputs), or its compiled kernel.
     kernel : its kernel path (:func:`aeroflutter.kernels.kernel_function`; compiled on the
-        first call, once for every number of points: the maps are built over the kernel).
+        first call, once for every number of points).
     shared : indices of the inputs that are the same at every point (e.g. a parameter
-        vector): given once with their one-point size (repeated into the evaluator's input
-        buffer when the value differs from the last call's; the caller builds no N-column
-        copy).
-    threads : 1 (default): the points are evaluated in order in this thread; k > 1: by
-        CasADi's ``map(..., "thread")`` in k OS threads of chunks of points (each point is
-        independent: the same results bit for bit; the machine must have the cores free).
+        vector): given once with their one-point size (read in place by the lanes kernel;
+        repeated into the map's input buffer when the value differs from the last call's;
+        the caller builds no N-column copy).
+    threads : 1 (default): the points are evaluated in this thread; k > 1: in k OS threads of
+        chunks of points (lanes: k ctypes calls, which release the GIL; map: CasADi's
+        ``map(..., "thread")``). Each point is independent: the same results bit for bit; the
+        machine must have the cores free.
+
+    The route of a batch of at least :data:`LANES_MIN_POINTS` points (:attr:`route`, decided
+    on the first such call or the first access; smaller batches take the map): ``"lanes"``
+    when the kernel is compiled and the function can be emitted by :mod:`aeroflutter.lanes`
+    (an SX function of supported ops: W points per vector instruction, bit for bit the
+    compiled kernel's results, so the route never shows in a result; the one-point kernel is
+    compiled only for the map route); else
+    ``"map"``, CasADi's map over the kernel (the ``vm`` path, MX functions, unsupported ops,
+    a compiled kernel not built by :func:`~aeroflutter.kernels.kernel_function`:
+    :attr:`route_reason` says which, and, after a one-line notice, a lanes library that
+    ``kernel="auto"`` cannot build).
 
     ``batch(*inputs)`` takes each varying input as an array (size, N) (column j: point j;
     any array whose column-major layout is that, e.g. a matrix input flattened; read in
@@ -144,7 +166,7 @@ class BatchedFunction:
     and are overwritten by its next call with the same N**: copy what you keep. Reusing them
     is the point: fresh output memory costs its first touch (page faults and zeroing), which
     at 10^4 points of model B's f + J (22 MB) was about a quarter of the whole call. The
-    maps and buffers of the last few N are kept (:data:`_BATCH_SIZES_KEPT`). As a
+    buffers of the last few N are kept (:data:`_BATCH_SIZES_KEPT`). As a
     :class:`BufferedFunction`, an evaluator is state (its buffers): one per thread.
     """
 
@@ -158,29 +180,79 @@ class BatchedFunction:
         self.one = BufferedFunction(fun, kernel)      # checks dense inputs and outputs
         self.shared, self.threads = shared, int(threads)
         self._sizes: dict = {}
+        self._lanes = self._route = self._pool = None
+        self.route_reason = ""
 
-    def _mapped(self, n: int):
+    @property
+    def route(self) -> str:
+        """``"lanes"`` or ``"map"``: the route of a batch of at least
+        :data:`LANES_MIN_POINTS` points (see the class docstring)."""
+        if self._route is None:
+            # the lanes library is built from the function's algorithm (the one a compiled
+            # kernel given here was built from)
+            if check_kernel(self.one.kernel) == "vm":
+                self.route_reason = "the kernel path is CasADi's virtual machine"
+            else:
+                try:
+                    self._lanes = lanes_kernel(source_function(self.one.source),
+                                               self.one.kernel)
+                except Unsupported as exc:
+                    self.route_reason = str(exc)
+                else:
+                    if self._lanes is None:
+                        self.route_reason = "the lanes library could not be built"
+            self._route = "map" if self._lanes is None else "lanes"
+        return self._route
+
+    def _kept(self, n: int, make):
+        """The buffers of ``n`` points (made by ``make(n)``), most recently used last."""
         got = self._sizes.pop(n, None)
         if got is None:
-            fun = self.one.fun                         # the kernel (compiled on first use)
-            # the plain Map / ThreadMap node (the forms with non-repeated inputs wrap it in an
-            # MX function that copies every output once more: 2.5x slower here), so a shared
-            # input is repeated into the input buffer, only when its value changes
-            m = fun.map(n, "serial") if self.threads == 1 else fun.map(n, "thread",
-                                                                        self.threads)
-            buf, ev = m.buffer()
-            ins = [np.zeros(k * n) for k in self.one.in_sizes]
-            outs = [np.zeros(r * c * n) for r, c in self.one.out_shapes]
-            for i, a in enumerate(ins):
-                buf.set_arg(i, memoryview(a))
-            for i, a in enumerate(outs):
-                buf.set_res(i, memoryview(a))
-            views = tuple(o.reshape(c * n, r).T for o, (r, c) in zip(outs, self.one.out_shapes))
-            got = (m, buf, ev, ins, views, {})
+            got = make(n)
             while len(self._sizes) >= _BATCH_SIZES_KEPT:
                 self._sizes.pop(next(iter(self._sizes)))
-        self._sizes[n] = got                           # most recently used last
+        self._sizes[n] = got
         return got
+
+    def _mapped(self, n: int):
+        fun = self.one.fun
+        # the plain Map / ThreadMap node (the forms with non-repeated inputs wrap it in an
+        # MX function that copies every output once more: 2.5x slower here), so a shared
+        # input is repeated into the input buffer, only when its value changes
+        m = fun.map(n, "serial") if self.threads == 1 else fun.map(n, "thread", self.threads)
+        buf, ev = m.buffer()
+        ins = [np.zeros(k * n) for k in self.one.in_sizes]
+        outs = [np.zeros(r * c * n) for r, c in self.one.out_shapes]
+        for i, a in enumerate(ins):
+            buf.set_arg(i, memoryview(a))
+        for i, a in enumerate(outs):
+            buf.set_res(i, memoryview(a))
+        return m, buf, ev, ins, self._views(outs, n), {}
+
+    def _laned(self, n: int):
+        """Buffers of n points for the lanes kernel and its calls: one per thread, each a
+        chunk of whole blocks of points (the last takes the rest), with its ctypes arrays of
+        addresses (the inputs' set at each call) and steps."""
+        one, width = self.one, self._lanes.width
+        ins = [None if i in self.shared else np.zeros(k * n)
+               for i, k in enumerate(one.in_sizes)]
+        outs = [np.zeros(r * c * n) for r, c in one.out_shapes]
+        steps = [0 if d is None else k for d, k in zip(ins, one.in_sizes)]
+        sizes = [r * c for r, c in one.out_shapes]
+        k = min(self.threads, -(-n // width))
+        per = -(-n // k // width) * width
+        calls = []
+        for lo in range(0, n, per):
+            hi = min(lo + per, n)
+            res = (ctypes.c_void_p * len(outs))(*(o.ctypes.data + 8 * lo * m
+                                                  for o, m in zip(outs, sizes)))
+            calls.append([hi - lo, (ctypes.c_void_p * len(ins))(),
+                          (ctypes.c_longlong * len(steps))(*steps), res,
+                          int(8 * (hi - lo) * sum(sizes) >= STREAM_BYTES), lo])
+        return ins, outs, self._views(outs, n), steps, calls
+
+    def _views(self, outs, n):
+        return tuple(o.reshape(c * n, r).T for o, (r, c) in zip(outs, self.one.out_shapes))
 
     def __call__(self, *args):
         one = self.one
@@ -204,7 +276,9 @@ class BatchedFunction:
         if n is None:
             raise ValueError(f"{one.source.name()}: every input is shared; give at least one "
                              f"per point")
-        _m, buf, ev, ins, views, last = self._mapped(n)
+        if n >= LANES_MIN_POINTS and self.route == "lanes":
+            return self._call_lanes(arrays, n)
+        _m, buf, ev, ins, views, last = self._kept(n, self._mapped)
         keep = []
         for i, (a, dest, k) in enumerate(zip(arrays, ins, one.in_sizes)):
             if i in self.shared:
@@ -222,4 +296,34 @@ class BatchedFunction:
             np.copyto(dest.reshape(a.shape, order="F") if a.ndim > 1 else dest, a)
             buf.set_arg(i, memoryview(dest))
         ev()
+        return views
+
+    def _call_lanes(self, arrays, n: int):
+        ins, _outs, views, steps, calls = self._kept(n, self._laned)
+        flat = []                   # each input's values, point j's at j * step (kept alive)
+        for a, dest in zip(arrays, ins):
+            if dest is None:                            # shared: read in place, step 0
+                a = a.reshape(-1, order="F")
+                flat.append(a if a.flags.c_contiguous else np.ascontiguousarray(a))
+            elif a.flags.f_contiguous:                  # column-major: read in place
+                flat.append(a.reshape(-1, order="F"))
+            else:
+                np.copyto(dest.reshape(a.shape, order="F") if a.ndim > 1 else dest, a)
+                flat.append(dest)
+        addresses = [a.ctypes.data for a in flat]
+        for c in calls:
+            arg, lo = c[1], c[5]
+            for i, (address, step) in enumerate(zip(addresses, steps)):
+                arg[i] = address + 8 * lo * step
+        run = self._lanes.run
+        if len(calls) == 1:
+            run(*calls[0][:5])
+        else:
+            if self._pool is None:
+                self._pool = ThreadPoolExecutor(self.threads - 1,
+                                                thread_name_prefix="aeroflutter-lanes")
+            done = [self._pool.submit(run, *c[:5]) for c in calls[1:]]
+            run(*calls[0][:5])
+            for d in done:
+                d.result()
         return views
