@@ -217,7 +217,7 @@ def test_compiled_without_a_compiler_is_an_error_naming_it(kernel_cache, monkeyp
         kernels.kernel_function(_toy(), "compiled")
     from aeroflutter import System
     s = System("pitchplunge", preset="hodges-pierce", kernel="compiled")
-    with pytest.raises(kernels.KernelError, match="kernel=auto falls back"):
+    with pytest.raises(kernels.KernelError, match="under kernel=auto: CasADi functions run on its virtual machine"):
         s.rhs(np.zeros(s.n))
     assert capsys.readouterr().err == ""
     # the command line: one line, exit 1 (a computation that cannot run as asked)
@@ -248,6 +248,22 @@ def test_compile_failure_falls_back_to_the_vm_with_one_notice(tmp_path, kernel_c
     assert "compiling `toy_fJ` failed (brokencc exit 3: brokencc: internal error)" in err[1]
     assert not list(kernel_cache.glob("*.so")) and not list(kernel_cache.glob(".build-*"))
     with pytest.raises(kernels.KernelError, match="compiling `toy_fJ` failed"):
+        kernels.kernel_function(f, "compiled")
+
+
+def test_a_library_with_an_unresolved_symbol_is_a_build_failure_not_a_dead_process(
+        kernel_cache, capsys):
+    # CasADi's C calls erfinv, which libm does not define: the library links (a shared
+    # library may leave symbols unresolved) but cannot be bound; loaded lazily, the process
+    # would end at the first call with "symbol lookup error"
+    x = ca.SX.sym("x")
+    f = ca.Function("toy_erfinv", [x], [ca.erfinv(x)])
+    assert kernels.kernel_function(f, "auto") is f       # the VM, after a notice
+    err = capsys.readouterr().err
+    assert "toy_erfinv" in err and "does not load" in err, err
+    # erfinv(0.5) = 0.4769362762044699; CasADi's own erfinv is good to about 3e-11
+    assert float(f(0.5)) == pytest.approx(0.4769362762044699, rel=1e-9)
+    with pytest.raises(kernels.KernelError, match="toy_erfinv.*under kernel=auto"):
         kernels.kernel_function(f, "compiled")
 
 

@@ -33,6 +33,7 @@ removed and rebuilt, with a one-line notice.
 """
 from __future__ import annotations
 
+import ctypes
 import errno
 import fcntl
 import hashlib
@@ -202,8 +203,7 @@ def compiled_library(name: str, digest: str, source, load, kernel: str, fallback
 def _fallback(kernel, value, cause, why, then):
     """``value`` after a notice (``auto``), or KernelError (``compiled``)."""
     if kernel == "compiled":
-        raise KernelError(f"kernel=compiled: {why} (kernel=auto falls back to CasADi's "
-                          f"virtual machine)")
+        raise KernelError(f"kernel=compiled: {why} (under kernel=auto: {then})")
     notice(cause, f"{why}: {then}")
     return value
 
@@ -247,10 +247,16 @@ def _valid(so: Path, meta: Path) -> bool:
 
 
 def _load(fun: ca.Function, so: Path):
-    """The external of ``so`` with ``fun``'s signature, or None if it cannot be loaded."""
+    """The external of ``so`` with ``fun``'s signature, or None if it cannot be loaded.
+
+    The library is first opened with every symbol resolved at once (ctypes' RTLD_NOW): a
+    function CasADi's C calls but no library defines (e.g. ``erfinv``, which libm lacks) is
+    then an OSError here, where ``ca.external``'s lazy binding would end the process at the
+    first call ("symbol lookup error")."""
     try:
+        ctypes.CDLL(str(so))
         ext = ca.external(fun.name(), str(so))
-    except RuntimeError:
+    except (OSError, RuntimeError):
         return None
     same = (ext.n_in() == fun.n_in() and ext.n_out() == fun.n_out()
             and all(ext.sparsity_in(i) == fun.sparsity_in(i) for i in range(fun.n_in()))
