@@ -227,10 +227,10 @@ class _Continuation:
             lu, piv, _rc = _factor(bs.M)
             return None if lu is None else _bordered_tangent(lu, piv, self.wnorm, N,
                                                              self._e_last)
-        for k in (self.ip[self.f1], self.ip[self.f2]):
+        for k in (self.ip[self.f1], self.ip[self.f2]):     # (J in M is kept for the next)
             bs.M[-1] = 0.0
             bs.M[-1, k] = 1.0
-            lu, piv, _rc = _factor(bs.M)
+            lu, piv, _rc = _factor(bs.M, overwrite=False)
             t = None if lu is None else _bordered_tangent(lu, piv, self.wnorm, N)
             if t is not None:
                 return t
@@ -319,6 +319,9 @@ class _Continuation:
                          eigenvalues=eigs, crossing_rate=None)
 
     def outcome(self, status, message):
+        bs, self.bs = self.bs, None         # the run ends here: its evaluator back to the pool
+        if bs is not None:
+            bs.give_back(self.resjac)
         return HopfCurve(free=(self.f1, self.f2), points=tuple(self.points),
                          events=tuple(self.events), status=status, message=message)
 
@@ -331,17 +334,25 @@ class _Continuation:
         y = np.concatenate([start.x, v0.real, v0.imag, [start.omega],
                             [start.parameters[f1]], [start.parameters[f2]]])
         y, self.c = self.norm_c(y)
-        self.bs = _Bordered(self.resjac, self.p_fixed, self.c,
-                            self.problem._aug_chord(self.free_idx))
+        bs = self.bs = _Bordered.take(self.resjac, self.p_fixed, self.c,
+                                      self.problem._aug_chord(self.free_idx))
         self.points.append(self.point(y, (start.residual,), 0, "start"))
-        t = self.tangent(y, None)
-        if t is None or not np.all(np.isfinite(t)):
-            return self.outcome("singular", "no tangent at the start point")
-        # the start must be a regular point: the bordered system must be nonsingular
-        t = self.tangent(y, t, fresh=False)
-        if t is None:
-            return self.outcome("singular", "singular augmented Jacobian at the start (a "
-                                            "branch point or a degenerate Hopf point)")
+        # the start's tangent, or the one the last run left with bs if it started here (the
+        # other direction of a curve: the same y, p and c, so the same tangent), used once
+        key = (y.tobytes(), bs.data.tobytes())
+        if bs.start_tangent is not None and bs.start_tangent[0] == key:
+            t = bs.start_tangent[1]
+            bs.start_tangent = None
+        else:
+            t = self.tangent(y, None)
+            if t is None or not np.all(np.isfinite(t)):
+                return self.outcome("singular", "no tangent at the start point")
+            # the start must be a regular point: the bordered system must be nonsingular
+            t = self.tangent(y, t, fresh=False)
+            if t is None:
+                return self.outcome("singular", "singular augmented Jacobian at the start "
+                                                "(a branch point or a degenerate Hopf point)")
+            bs.start_tangent = (key, t)
         lead = ip[f1] if abs(t[ip[f1]]) > 1e-8 else ip[f2]
         if np.sign(t[lead]) != self.direction:
             t = -t

@@ -58,6 +58,7 @@ class _Bordered:
         self.data = np.concatenate([self._p, self._c])     # the driver's data inputs (p, c)
         self._jt = np.empty((N, N - 1))     # J^T in C order = J in CasADi's column-major order
         self._keep = []                     # the FunctionBuffer objects must stay alive
+        self.start_tangent = None           # (key, t) of continue_hopf's last start here
         self._call_rj = self._bind(self._fun_rj, (self.r, self._jt))
         self._call_r = self._bind(self._fun_r, (self.r,))
 
@@ -75,6 +76,27 @@ class _Bordered:
         self._c[:] = c
         self.data[self._p.size:] = c
 
+    @classmethod
+    def take(cls, resjac: _Evaluator, p, c, driver=None) -> "_Bordered":
+        """A :class:`_Bordered` of ``resjac`` at (p, c): one its last user gave back
+        (:meth:`give_back`) or a new one. Binding the buffers costs about as much as a step's
+        corrector on the virtual machine, and a continuation needs them for its whole run
+        only; the pool is a list on ``resjac`` (``list.pop`` and ``append`` are atomic, so
+        threads continuing curves of one problem each get their own)."""
+        pool = resjac.__dict__.setdefault("_bordered_pool", [])
+        try:
+            bs = pool.pop()
+        except IndexError:
+            return cls(resjac, p, c, driver)
+        bs._p[:] = p
+        bs.data[:bs._p.size] = p
+        bs.set_c(c)
+        return bs
+
+    def give_back(self, resjac: _Evaluator):
+        """Return this to the pool of :meth:`take` (its user no longer touches it)."""
+        resjac.__dict__.setdefault("_bordered_pool", []).append(self)
+
     def residual(self, y) -> np.ndarray:
         """(N - 1,) augmented residual at y (without the arclength row), in ``r``."""
         self._y[:] = y
@@ -89,14 +111,17 @@ class _Bordered:
         return self.r
 
 
-def _factor(M: np.ndarray):
+def _factor(M: np.ndarray, overwrite: bool = True):
     """LU of M (LAPACK dgetrf) as (lu, piv, pivot ratio); lu None if singular or non-finite.
 
+    With ``overwrite`` (M Fortran-ordered, as :attr:`_Bordered.M`) the factors overwrite M
+    and ``lu`` is M itself (no copy of M, no new array): the caller writes M anew before
+    the next factorisation, and uses ``lu`` only until then.
     Same singularity test as :func:`_lu_solve` (pivot ratio <= ``_RCOND_MIN``; NaN fails it).
     The smallest and largest pivot moduli are the ends of the sorted moduli (one NumPy call
     for both: the same two values as ``min`` and ``max``; a NaN sorts last and fails the test).
     """
-    lu, piv, info = _getrf(M)
+    lu, piv, info = _getrf(M, overwrite_a=overwrite)
     if info > 0:
         return None, None, 0.0
     u = np.abs(lu.diagonal())
@@ -109,17 +134,43 @@ def _factor(M: np.ndarray):
 
 
 class _Corrected(NamedTuple):
-    """Outcome of :func:`_chord_correct`."""
+    """Outcome of :func:`_chord_correct`; ``message`` is written when asked for (a
+    continuation reads it only where a step fails)."""
 
     y: np.ndarray                # last iterate
     hist: tuple                  # residual 2-norm at every iterate, the predictor first
     iters: int                   # corrections taken
     status: str                  # as HopfPoint.status
-    message: str
-    lu: np.ndarray | None        # LU factors of [J(y_lu); wt^T] last used (None: singular)
-    piv: np.ndarray | None
-    y_lu: np.ndarray             # where that Jacobian was evaluated
+    code: int                    # the exit code (aeroflutter.newton_driver's codes)
+    lu: np.ndarray | None        # LU factors of [J(y_lu); wt^T] last used (None: singular);
+    piv: np.ndarray | None       # on the Python loop these are _Bordered.M, overwritten by
+    y_lu: np.ndarray             # its next factorisation. y_lu: where that J was evaluated
     refreshes: int               # Jacobian evaluations after the predictor's
+    rcond: float                 # pivot ratio of the last LU
+    tol: float
+    max_iter: int
+
+    @property
+    def message(self) -> str:
+        it, res, tol = self.iters, self.hist[-1], self.tol
+        code = self.code
+        if code == CONVERGED:
+            return (f"converged in {it} iterations ({self.refreshes} Jacobian refreshes), "
+                    f"residual {res:.3g} <= tol {tol:.3g}")
+        if code == SINGULAR:
+            return (f"augmented Jacobian singular at iteration {it} (LU pivot ratio "
+                    f"{self.rcond:.2g})")
+        if code == NONFINITE_CORRECTION:
+            return f"non-finite correction at iteration {it}"
+        return {
+            NONFINITE_START: "non-finite residual at the predictor",
+            NONFINITE_STEP: f"non-finite residual along the corrector step at iteration {it}",
+            DIVERGED: f"corrector diverged (residual {res:.3g} at iteration {it})",
+            STAGNATED: f"corrector stagnated at residual {res:.3g} > tol {tol:.3g} (round-off "
+                       f"floor?)",
+            MAX_ITER: f"no convergence in {self.max_iter} iterations (residual {res:.3g} > "
+                      f"tol {tol:.3g})",
+        }.get(code, "")
 
 
 def _bordered_norm(r, g) -> float:
@@ -130,36 +181,23 @@ def _bordered_norm(r, g) -> float:
     floating-point error check, which would warn on the overflow (cheaper than an
     ``np.errstate`` block around ``r @ r``, on the corrector's every iteration).
     """
-    return math.sqrt(float(np.vdot(r, r)) + g * g)
+    return math.sqrt(float(_vdot(r, r)) + g * g)
+
+
+# np.vdot's C function without the Python-level dispatcher of NumPy's __array_function__
+# protocol (the same function, on the corrector's every iteration)
+_vdot = getattr(np.vdot, "_implementation", np.vdot)
+
+_STATUS = {CONVERGED: "converged", SINGULAR: "singular", NONFINITE_CORRECTION: "singular"}
 
 
 def _corrected(code, y, hist, it, refreshes, rcond, lu, piv, y_lu, tol, max_iter):
     """The :class:`_Corrected` of an exit ``code`` of the chord loop (the codes of
     :mod:`aeroflutter.newton_driver`), for the Python loop and the compiled one alike."""
-    hist = tuple(hist)
-    res = hist[-1]
-    if code == CONVERGED:
-        return _Corrected(y, hist, it, "converged", f"converged in {it} iterations "
-                          f"({refreshes} Jacobian refreshes), residual {res:.3g} <= tol "
-                          f"{tol:.3g}", lu, piv, y_lu, refreshes)
-    if code == SINGULAR:
-        return _Corrected(y, hist, it, "singular", f"augmented Jacobian singular at "
-                          f"iteration {it} (LU pivot ratio {rcond:.2g})", None, None, y_lu,
-                          refreshes)
-    status, message = "not-converged", {
-        NONFINITE_START: "non-finite residual at the predictor",
-        NONFINITE_STEP: f"non-finite residual along the corrector step at iteration {it}",
-        DIVERGED: f"corrector diverged (residual {res:.3g} at iteration {it})",
-        STAGNATED: f"corrector stagnated at residual {res:.3g} > tol {tol:.3g} (round-off "
-                   f"floor?)",
-        MAX_ITER: f"no convergence in {max_iter} iterations (residual {res:.3g} > tol "
-                  f"{tol:.3g})",
-    }.get(code, "")
-    if code == NONFINITE_CORRECTION:
-        status, message = "singular", f"non-finite correction at iteration {it}"
-    if code == NONFINITE_START:
+    if code == SINGULAR or code == NONFINITE_START:
         lu = piv = None
-    return _Corrected(y, hist, it, status, message, lu, piv, y_lu, refreshes)
+    return _Corrected(y, tuple(hist), it, _STATUS.get(code, "not-converged"), code, lu, piv,
+                      y_lu, refreshes, rcond, tol, max_iter)
 
 
 def _chord_correct(bs: _Bordered, y_pred, wt, target, tol, max_iter, diverge=1e3,
@@ -233,7 +271,7 @@ def _chord_correct(bs: _Bordered, y_pred, wt, target, tol, max_iter, diverge=1e3
                 y_try[fix] = target
             bs.residual(y_try)
             g = rhs[-1] = float(wt.dot(y_try)) - target
-            res_try = math.sqrt(float(np.vdot(r, r)) + g * g)     # _bordered_norm(r, g)
+            res_try = math.sqrt(float(_vdot(r, r)) + g * g)     # _bordered_norm(r, g)
             if math.isfinite(res_try):
                 break
             step *= 0.5
