@@ -111,6 +111,9 @@ class HopfCurve:
 # continuation in two parameters
 # ---------------------------------------------------------------------------------------------
 _FOLD_SAFETY = 10.0    # margin on the chord tangent's error in the fold test
+# relative and absolute (times 1 + |y|) slack of a bound by the triangle inequality on a
+# distance computed in floating point (its rounding is below 1e-13 of either on these sizes)
+_SLACK = 1e-10
 _BOUND_ITER = 30       # corrections allowed in the location of a point on a bound
 # The products of two vectors on the hot paths are ``a.dot(b)``, not ``a @ b``: the same BLAS
 # dot (the same value), without matmul's generalized-ufunc dispatch, which costs about as
@@ -258,15 +261,21 @@ class _Continuation:
         nt = 0.0 if t is None else self.wnorm(t)
         return None if nt == 0 else t / nt
 
-    def step_tangent(self, cr: _Corrected, y_lin, t, wt, h):
+    def step_tangent(self, cr: _Corrected, y_lin, t, wt, h, dev):
         """Unit tangent at the corrected point of a step of length h from (y, t) (wt = W t,
-        y_lin = y + h t the linear predictor), or None: step rejected.
+        y_lin = y + h t the linear predictor, ``dev`` >= |y_pred - y_lin|), or None: step
+        rejected.
 
         The chord tangent of :meth:`chord_tangent`; the step is rejected if the corrector
         failed or went beyond 2 h from the linear predictor, or the tangent turned too much
-        (or is not defined).
+        (or is not defined). The W-norm |y_new - y_lin|_W is at most the 2-norm, at most
+        dev + the corrector's step lengths (``cr.moved``): only where that bound is above
+        2 h is the distance computed (the same decisions).
         """
-        if not (cr.status == "converged" and self.wnorm(cr.y - y_lin) <= 2 * h):
+        if cr.status != "converged":
+            return None
+        if (cr.moved + dev) * (1 + _SLACK) + _SLACK * (1 + cr.reach) > 2 * h \
+                and not self.wnorm(cr.y - y_lin) <= 2 * h:
             return None
         t_new = self.chord_tangent(cr, t, wt, h)
         if t_new is None or float(wt.dot(t_new)) < self._COS_MAX:
@@ -295,7 +304,11 @@ class _Continuation:
         g0, g1 = t[self.i1], t_new[self.i1]
         if (g0 > 0) != (g1 > 0):
             return self.tangent(cr.y, t)
-        # the estimate uses |t_new - t| <= 2 (unit vectors) before computing it
+        # the estimate uses |t_new - t| <= 2 (unit vectors) before computing it, and
+        # |y_new - y_lu|_W <= the corrector's step lengths since y_lu before computing that
+        if abs(g1) > 2 * _FOLD_SAFETY / h * (cr.moved_lu * (1 + _SLACK)
+                                              + _SLACK * (1 + cr.reach)):
+            return t_new
         shift = _FOLD_SAFETY / h * self.wnorm(cr.y - cr.y_lu)
         if abs(g1) <= 2 * shift and abs(g1) <= shift * self.wnorm(t_new - t):
             return self.tangent(cr.y, t)
@@ -374,10 +387,14 @@ class _Continuation:
         y, t, h = self.y, self.t, self.h
         wt = self.W * t
         y_lin = y + h * t
-        y_pred = y_lin if self.kappa is None else y_lin + (0.5 * h * h) * self.kappa
+        if self.kappa is None:
+            y_pred, dev = y_lin, 0.0
+        else:                       # dev >= |y_pred - y_lin| (for step_tangent's test)
+            y_pred = y_lin + (0.5 * h * h) * self.kappa
+            dev = 0.5 * h * h * math.sqrt(float(self.kappa.dot(self.kappa)))
         cr = _chord_correct(self.bs, y_pred, wt, float(wt.dot(y)) + h, self.tol,
                             self.max_corrector)
-        t_new = self.step_tangent(cr, y_lin, t, wt, h)
+        t_new = self.step_tangent(cr, y_lin, t, wt, h, dev)
         if t_new is None:
             self.h = h = h * 0.5
             if h < self.min_step:

@@ -149,6 +149,11 @@ class _Corrected(NamedTuple):
     rcond: float                 # pivot ratio of the last LU
     tol: float
     max_iter: int
+    # bounds in exact arithmetic (the triangle inequality; inf where unknown, as from the
+    # compiled driver): |y - y_pred| <= moved, |y - y_lu| <= moved_lu, |y| <= reach (2-norms)
+    moved: float = math.inf
+    moved_lu: float = math.inf
+    reach: float = math.inf
 
     @property
     def message(self) -> str:
@@ -191,13 +196,14 @@ _vdot = getattr(np.vdot, "_implementation", np.vdot)
 _STATUS = {CONVERGED: "converged", SINGULAR: "singular", NONFINITE_CORRECTION: "singular"}
 
 
-def _corrected(code, y, hist, it, refreshes, rcond, lu, piv, y_lu, tol, max_iter):
+def _corrected(code, y, hist, it, refreshes, rcond, lu, piv, y_lu, tol, max_iter,
+               moved=math.inf, moved_lu=math.inf, reach=math.inf):
     """The :class:`_Corrected` of an exit ``code`` of the chord loop (the codes of
     :mod:`aeroflutter.newton_driver`), for the Python loop and the compiled one alike."""
     if code == SINGULAR or code == NONFINITE_START:
         lu = piv = None
     return _Corrected(y, tuple(hist), it, _STATUS.get(code, "not-converged"), code, lu, piv,
-                      y_lu, refreshes, rcond, tol, max_iter)
+                      y_lu, refreshes, rcond, tol, max_iter, moved, moved_lu, reach)
 
 
 def _chord_correct(bs: _Bordered, y_pred, wt, target, tol, max_iter, diverge=1e3,
@@ -250,6 +256,7 @@ def _chord_correct(bs: _Bordered, y_pred, wt, target, tol, max_iter, diverge=1e3
     # 4 eps (1 + y_bound), y_bound = |y_pred| + the step lengths so far >= |y| (the triangle
     # inequality; holding the fixed unknown only shortens a step): the same decisions
     y_bound = math.sqrt(float(y.dot(y)))
+    moved = moved_lu = 0.0      # the step lengths since the predictor, since the last refresh
     refreshes = 0
     it = 0
     code = MAX_ITER
@@ -286,6 +293,8 @@ def _chord_correct(bs: _Bordered, y_pred, wt, target, tol, max_iter, diverge=1e3
             break
         size = step * math.sqrt(dd)
         y_bound += size
+        moved += size
+        moved_lu += size
         if res_try > tol and size <= _STAGNATION * (1 + y_bound) \
                 and size <= _STAGNATION * (1 + math.sqrt(float(y.dot(y)))):
             code = STAGNATED
@@ -297,12 +306,14 @@ def _chord_correct(bs: _Bordered, y_pred, wt, target, tol, max_iter, diverge=1e3
             bs.jacobian(y)
             M[-1] = wt
             y_lu = y
+            moved_lu = 0.0
             refreshes += 1
             lu, piv, rcond = _factor(M)
             if lu is None:
                 code = SINGULAR
                 break
-    return _corrected(code, y, hist, it, refreshes, rcond, lu, piv, y_lu, tol, max_iter)
+    return _corrected(code, y, hist, it, refreshes, rcond, lu, piv, y_lu, tol, max_iter, moved,
+                      moved_lu, y_bound)
 
 
 def _bordered_tangent(lu, piv, wnorm, N, e_last=None):
