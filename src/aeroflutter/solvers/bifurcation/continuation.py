@@ -616,9 +616,10 @@ def continue_hopf(problem: HopfProblem, start: HopfPoint, free: Sequence[str],
     the bordered system with border e_p1, else e_p2, else by SVD, then refined with the
     border W t), after a change of c, on a bound, and in the fold location. Folds are
     located by the Illinois method on the exact tangent's p1 component, with Newton's
-    corrector (:func:`_newton`) at each trial arclength; bound points by Newton's method
-    in the other free parameter with the bounded one fixed on the bound, from the quadratic
-    arc through the step's end points; both to ``tol``.
+    corrector (:func:`_newton`) at each trial arclength; bound points by the chord
+    corrector of the same bordered system with the border row e_k (the bounded unknown held
+    on the bound, the other free parameter solved for), from the quadratic arc through the
+    step's end points (:meth:`_Continuation.locate_bound`); both to ``tol``.
 
     The step is halved when the corrector fails or the tangent turns by more than ~37
     degrees, and grown by 1.5 (up to ``max_step``) after a corrector that converged in <= 4
