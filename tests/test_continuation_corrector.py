@@ -317,3 +317,118 @@ def test_chord_driver_build_failure_falls_back_with_one_notice(tmp_path, kernel_
     assert capsys.readouterr().err == ""
     with pytest.raises(kernels.KernelError, match="compiling `cc_bruss_aug_chord` failed"):
         _bruss_curve("compiled")
+
+
+BOUNDS_B = {"omega_bar": (0.4, 1.2), "ln_mu": (0.0, math.log(5000.0))}
+
+
+def _curve_b(pr, seed, d):
+    return continue_hopf(pr, seed, FREE, BOUNDS_B, step=0.05, max_step=0.2, direction=d)
+
+
+def _identical(a, b):
+    """Two curves the same bit for bit: every point's every number, events, status."""
+    assert (len(a.points), a.status, [(e.kind, e.index) for e in a.events]) == \
+        (len(b.points), b.status, [(e.kind, e.index) for e in b.events])
+    for p, q in zip(a.points, b.points):
+        assert np.array_equal(p.x, q.x) and np.array_equal(p.eigenvector, q.eigenvector)
+        assert (p.omega, p.parameters, p.residual_history, p.iterations) == \
+            (q.omega, q.parameters, q.residual_history, q.iterations)
+
+
+@pytest.mark.parametrize("kernel", KERNELS)
+def test_the_other_direction_uses_the_start_tangent_once(kernel, monkeypatch):
+    """The start's tangent is left with the pooled evaluator for the next run from the
+    same start (the other direction), used once: a third run computes it again, and the
+    curve from the kept tangent is the curve from a fresh one, bit for bit."""
+    pr, seed = model_b(kernel)
+    starts = []
+    tangent = cont._Continuation.tangent
+
+    def counted(self, y, t_prev, fresh=True):
+        starts.append(t_prev is None)
+        return tangent(self, y, t_prev, fresh)
+
+    monkeypatch.setattr(cont._Continuation, "tangent", counted)
+    runs = []
+    for d in (-1, 1, 1):
+        starts.clear()
+        runs.append(_curve_b(pr, seed, d))
+        runs[-1] = (runs[-1], sum(starts))
+    assert [n for _c, n in runs] == [1, 0, 1]
+    _identical(runs[1][0], runs[2][0])
+
+
+@pytest.mark.parametrize("kernel", KERNELS)
+def test_runs_at_once_get_their_own_evaluator_and_give_it_back_once(kernel):
+    pr, seed = model_b(kernel)
+    resjac = pr._aug(tuple(pr._index[f] for f in FREE))
+    resjac.__dict__.pop("_bordered_pool", None)
+    a, b = _run(pr, seed, FREE), _run(pr, seed, FREE)     # both begun, neither ended
+    assert a.bs is not b.bs
+    a.outcome("stopped", "")
+    a.outcome("stopped", "")            # a second end gives nothing back again
+    b.outcome("stopped", "")
+    pool = resjac._bordered_pool
+    assert len(pool) == 2 and pool[0] is not pool[1]
+    curve = _curve_b(pr, seed, 1)       # takes one, gives it back
+    assert curve.status == "bound" and len(pool) == 2 and pool[0] is not pool[1]
+
+
+@pytest.mark.parametrize("kernel", KERNELS)
+def test_the_step_length_bounds_decide_as_the_norms_do(kernel, monkeypatch):
+    """The step's distance test and the fold-doubt estimate, decided by the corrector's
+    step lengths where they can: with a slack so large that no bound decides (every norm
+    computed) the curves are the same bit for bit (model B's branch both ways; the
+    synthetic circle with its two folds). On these curves the estimate never asks for the
+    exact tangent (at the folds the sign change does), so what this shows is that the
+    bounds decide where the norms would have passed; that the bounds hold is the next
+    test."""
+    pr, seed = model_b(kernel)
+    x = ca.SX.sym("x", 2)
+    p1, p2 = ca.SX.sym("p1"), ca.SX.sym("p2")
+    mu = 1 - p1 ** 2 - p2 ** 2
+    F = ca.vertcat(mu * x[0] - 2 * x[1] - x[0] ** 3, 2 * x[0] + mu * x[1] - x[1] ** 3)
+    circ = HopfProblem(x, [p1, p2], F, name="cc_circle_slack", kernel=kernel)
+    hp = locate_hopf(circ, [0, 0], {"p1": 0.0, "p2": 0.8}, "p2")
+
+    def curves():
+        return [_curve_b(pr, seed, -1), _curve_b(pr, seed, 1),
+                continue_hopf(circ, hp, ("p1", "p2"), step=0.2)]
+
+    decided = curves()
+    monkeypatch.setattr(cont, "_SLACK", 1e300)
+    computed = curves()
+    for a, b in zip(decided, computed):
+        _identical(a, b)
+
+
+def test_the_correctors_step_lengths_bound_its_distances(monkeypatch):
+    """What those decisions rest on, on every corrector call of model B's branch both ways
+    and of the circle (the Python loop, the virtual machine): |y - y_pred| <= moved,
+    |y - y_lu| <= moved_lu (the sum restarted at each refresh), |y| <= reach, up to the
+    slack; and the bounds are tight enough to decide (within 2x of the distances)."""
+    pr, seed = model_b("vm")
+    seen = []
+    chord = cont._chord_correct
+
+    def recorded(bs, y_pred, wt, target, tol, max_iter, diverge=1e3, fix=None):
+        cr = chord(bs, y_pred, wt, target, tol, max_iter, diverge, fix)
+        yp = y_pred.copy()
+        if fix is not None:
+            yp[fix] = target
+        seen.append((yp, cr))
+        return cr
+
+    monkeypatch.setattr(cont, "_chord_correct", recorded)
+    [_curve_b(pr, seed, d) for d in (-1, 1)]
+    assert len(seen) >= 20 and any(cr.refreshes for _y, cr in seen)
+    S = cont._SLACK
+    for yp, cr in seen:
+        if cr.status != "converged":
+            continue
+        for dist, bound in ((np.linalg.norm(cr.y - yp), cr.moved),
+                            (np.linalg.norm(cr.y - cr.y_lu), cr.moved_lu),
+                            (np.linalg.norm(cr.y), cr.reach)):
+            assert dist <= bound * (1 + S) + S * (1 + cr.reach)
+            assert bound <= 2 * dist + 1e-12 * (1 + cr.reach) or cr.iters > 3
