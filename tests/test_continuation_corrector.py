@@ -91,7 +91,9 @@ def _run(problem, start, free, bounds=None, **kw):
 @pytest.mark.parametrize("case", ["bruss", "model_b"])
 def test_residual_only_equals_the_residual_of_f_and_j_bit_for_bit(kernel, case):
     """The chord iterations use the residual-only function; a refresh the residual of the
-    F + J function: the two must be the same numbers, not merely close."""
+    F + J function: the two must be the same numbers, not merely close. So must the J of
+    the F + J function with J sparse (the virtual machine's) and of the dense one, with M
+    overwritten before (as an LU in place leaves it)."""
     if case == "bruss":
         pr = brusselator(kernel)
         start = locate_hopf(pr, [1.0, 2.0], {"a": 1.0, "b": 1.9}, "b")
@@ -100,12 +102,20 @@ def test_residual_only_equals_the_residual_of_f_and_j_bit_for_bit(kernel, case):
         pr, start = model_b(kernel)
         run = _run(pr, start, FREE)
     rng = np.random.default_rng(3)
+    dense = corr._Bordered(run.resjac, run.p_fixed, run.c, run.bs.driver)
+    dense._nz, dense._jt = None, np.empty((run.N, run.N - 1))     # the dense F + J
+    dense._call_rj = dense._bind(dense._fun_rj, (dense.r, dense._jt))
+    assert (run.bs._nz is not None) == (kernel == "vm")
     for _ in range(20):
         y = run.y + 1e-2 * rng.standard_normal(run.N)
         r_only = run.bs.residual(y).copy()
+        run.bs.M[:] = np.nan                # (as an LU in place would have left it)
         r_fj = run.bs.jacobian(y).copy()
         assert np.all(np.isfinite(r_only))
         assert np.array_equal(r_only, r_fj)
+        # J sparse (the virtual machine) and J dense: the same numbers
+        dense.jacobian(y)
+        assert np.array_equal(run.bs.M[:-1], dense.M[:-1])
 
 
 def _chord_pair(pr, run, y_pred, wt, target, **kw):
@@ -369,7 +379,7 @@ def test_runs_at_once_get_their_own_evaluator_and_give_it_back_once(kernel):
     a.outcome("stopped", "")
     a.outcome("stopped", "")            # a second end gives nothing back again
     b.outcome("stopped", "")
-    pool = resjac._bordered_pool
+    pool = resjac._bordered_pool[pr._aug_chord(tuple(pr._index[f] for f in FREE))]
     assert len(pool) == 2 and pool[0] is not pool[1]
     curve = _curve_b(pr, seed, 1)       # takes one, gives it back
     assert curve.status == "bound" and len(pool) == 2 and pool[0] is not pool[1]

@@ -19,6 +19,7 @@ from ._linalg import _RCOND_MIN, _getrf, _getrs
 from .location import _HALVINGS, _STAGNATION
 from ...newton_driver import (CONVERGED, DIVERGED, MAX_ITER, NONFINITE_CORRECTION,
                               NONFINITE_START, NONFINITE_STEP, SINGULAR, STAGNATED)
+from ...kernels import is_compiled
 from .problem import _Evaluator
 
 _CHORD_RATIO = 0.25    # residual contraction above which the chord corrector refreshes J
@@ -39,6 +40,12 @@ class _Bordered:
     interface, to these preallocated arrays, so an evaluation costs the CasADi call and one
     copy of y. The residual returned is ``r``, overwritten by the next evaluation: use it
     before evaluating again.
+
+    On CasADi's virtual machine the Jacobian comes from the function with J sparse
+    (``resjac.sparse_function()``: its 491 nonzeros on model B's full system instead of
+    the 2550 entries of the dense one, 6028 -> 3968 virtual-machine instructions, the same
+    expressions, so the same values), scattered into ``M[:-1]`` over zeros; a compiled
+    kernel keeps the dense J (no second compilation).
     """
 
     def __init__(self, resjac: _Evaluator, p, c, driver=None):
@@ -56,11 +63,20 @@ class _Bordered:
         self._p = np.array(p, dtype=float)
         self._c = np.array(c, dtype=float)
         self.data = np.concatenate([self._p, self._c])     # the driver's data inputs (p, c)
-        self._jt = np.empty((N, N - 1))     # J^T in C order = J in CasADi's column-major order
         self._keep = []                     # the FunctionBuffer objects must stay alive
         self.start_tangent = None           # (key, t) of continue_hopf's last start here
-        self._call_rj = self._bind(self._fun_rj, (self.r, self._jt))
         self._call_r = self._bind(self._fun_r, (self.r,))
+        self._nz = None
+        if driver is None and not is_compiled(self._fun_rj):
+            fun = resjac.sparse_function()
+            rows, cols = fun.sparsity_out(1).get_triplet()
+            self._nz = np.empty(len(rows))      # J's nonzeros, column by column
+            self._at = np.asarray(cols, dtype=np.intp) * N + np.asarray(rows, dtype=np.intp)
+            self._flat = self.M.reshape(-1, order="F")      # a view of M in memory order
+            self._call_rj = self._bind(fun, (self.r, self._nz))
+        else:
+            self._jt = np.empty((N, N - 1))     # J^T in C order = J in CasADi's column order
+            self._call_rj = self._bind(self._fun_rj, (self.r, self._jt))
 
     def _bind(self, fun, outs):
         buf, call = fun.buffer()
@@ -81,9 +97,9 @@ class _Bordered:
         """A :class:`_Bordered` of ``resjac`` at (p, c): one its last user gave back
         (:meth:`give_back`) or a new one. Binding the buffers costs about as much as a step's
         corrector on the virtual machine, and a continuation needs them for its whole run
-        only; the pool is a list on ``resjac`` (``list.pop`` and ``append`` are atomic, so
-        threads continuing curves of one problem each get their own)."""
-        pool = resjac.__dict__.setdefault("_bordered_pool", [])
+        only; the pool is a list on ``resjac`` per driver (``list.pop`` and ``append`` are
+        atomic, so threads continuing curves of one problem each get their own)."""
+        pool = resjac.__dict__.setdefault("_bordered_pool", {}).setdefault(driver, [])
         try:
             bs = pool.pop()
         except IndexError:
@@ -95,7 +111,7 @@ class _Bordered:
 
     def give_back(self, resjac: _Evaluator):
         """Return this to the pool of :meth:`take` (its user no longer touches it)."""
-        resjac.__dict__.setdefault("_bordered_pool", []).append(self)
+        resjac.__dict__.setdefault("_bordered_pool", {}).setdefault(self.driver, []).append(self)
 
     def residual(self, y) -> np.ndarray:
         """(N - 1,) augmented residual at y (without the arclength row), in ``r``."""
@@ -107,7 +123,11 @@ class _Bordered:
         """Residual at y, as :meth:`residual`; J(y) goes into ``M[:-1]``."""
         self._y[:] = y
         self._call_rj()
-        self.M[:-1] = self._jt.T
+        if self._nz is None:
+            self.M[:-1] = self._jt.T
+        else:                   # (an LU in place has filled M's zeros)
+            self.M[:-1] = 0.0
+            self._flat[self._at] = self._nz
         return self.r
 
 

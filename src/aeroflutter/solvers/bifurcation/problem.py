@@ -368,6 +368,11 @@ class HopfProblem:
             f"{self.name}_aug_r", [y, pf, c], [R], ["y", "p", "c"], ["r"]))
         resjac.residual_function = functools.cache(
             lambda: kernel_function(resjac.residual_source(), self.kernel))
+        # the same with J sparse, for the chord corrector on CasADi's virtual machine (its
+        # structural zeros cost virtual-machine instructions when dense)
+        resjac.sparse_function = functools.cache(lambda: self._function(
+            f"{self.name}_aug_sj", [y, pf, c], [R, ca.jacobian(R, y)], ["y", "p", "c"],
+            ["r", "jac_r_y"]))
         self._aug_cache[free_idx] = resjac
         return resjac
 
