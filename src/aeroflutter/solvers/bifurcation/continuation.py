@@ -111,6 +111,9 @@ class HopfCurve:
 # continuation in two parameters
 # ---------------------------------------------------------------------------------------------
 _FOLD_SAFETY = 10.0    # margin on the chord tangent's error in the fold test
+# relative and absolute (times 1 + |y|) slack of a bound by the triangle inequality on a
+# distance computed in floating point (its rounding is below 1e-13 of either on these sizes)
+_SLACK = 1e-10
 _BOUND_ITER = 30       # corrections allowed in the location of a point on a bound
 # The products of two vectors on the hot paths are ``a.dot(b)``, not ``a @ b``: the same BLAS
 # dot (the same value), without matmul's generalized-ufunc dispatch, which costs about as
@@ -227,10 +230,10 @@ class _Continuation:
             lu, piv, _rc = _factor(bs.M)
             return None if lu is None else _bordered_tangent(lu, piv, self.wnorm, N,
                                                              self._e_last)
-        for k in (self.ip[self.f1], self.ip[self.f2]):
+        for k in (self.ip[self.f1], self.ip[self.f2]):     # (J in M is kept for the next)
             bs.M[-1] = 0.0
             bs.M[-1, k] = 1.0
-            lu, piv, _rc = _factor(bs.M)
+            lu, piv, _rc = _factor(bs.M, overwrite=False)
             t = None if lu is None else _bordered_tangent(lu, piv, self.wnorm, N)
             if t is not None:
                 return t
@@ -258,15 +261,21 @@ class _Continuation:
         nt = 0.0 if t is None else self.wnorm(t)
         return None if nt == 0 else t / nt
 
-    def step_tangent(self, cr: _Corrected, y_lin, t, wt, h):
+    def step_tangent(self, cr: _Corrected, y_lin, t, wt, h, dev):
         """Unit tangent at the corrected point of a step of length h from (y, t) (wt = W t,
-        y_lin = y + h t the linear predictor), or None: step rejected.
+        y_lin = y + h t the linear predictor, ``dev`` >= |y_pred - y_lin|), or None: step
+        rejected.
 
         The chord tangent of :meth:`chord_tangent`; the step is rejected if the corrector
         failed or went beyond 2 h from the linear predictor, or the tangent turned too much
-        (or is not defined).
+        (or is not defined). The W-norm |y_new - y_lin|_W is at most the 2-norm, at most
+        dev + the corrector's step lengths (``cr.moved``): only where that bound is above
+        2 h is the distance computed (the same decisions).
         """
-        if not (cr.status == "converged" and self.wnorm(cr.y - y_lin) <= 2 * h):
+        if cr.status != "converged":
+            return None
+        if (cr.moved + dev) * (1 + _SLACK) + _SLACK * (1 + cr.reach) > 2 * h \
+                and not self.wnorm(cr.y - y_lin) <= 2 * h:
             return None
         t_new = self.chord_tangent(cr, t, wt, h)
         if t_new is None or float(wt.dot(t_new)) < self._COS_MAX:
@@ -295,7 +304,11 @@ class _Continuation:
         g0, g1 = t[self.i1], t_new[self.i1]
         if (g0 > 0) != (g1 > 0):
             return self.tangent(cr.y, t)
-        # the estimate uses |t_new - t| <= 2 (unit vectors) before computing it
+        # the estimate uses |t_new - t| <= 2 (unit vectors) before computing it, and
+        # |y_new - y_lu|_W <= the corrector's step lengths since y_lu before computing that
+        if abs(g1) > 2 * _FOLD_SAFETY / h * (cr.moved_lu * (1 + _SLACK)
+                                              + _SLACK * (1 + cr.reach)):
+            return t_new
         shift = _FOLD_SAFETY / h * self.wnorm(cr.y - cr.y_lu)
         if abs(g1) <= 2 * shift and abs(g1) <= shift * self.wnorm(t_new - t):
             return self.tangent(cr.y, t)
@@ -319,6 +332,9 @@ class _Continuation:
                          eigenvalues=eigs, crossing_rate=None)
 
     def outcome(self, status, message):
+        bs, self.bs = self.bs, None         # the run ends here: its evaluator back to the pool
+        if bs is not None:
+            bs.give_back(self.resjac)
         return HopfCurve(free=(self.f1, self.f2), points=tuple(self.points),
                          events=tuple(self.events), status=status, message=message)
 
@@ -331,17 +347,25 @@ class _Continuation:
         y = np.concatenate([start.x, v0.real, v0.imag, [start.omega],
                             [start.parameters[f1]], [start.parameters[f2]]])
         y, self.c = self.norm_c(y)
-        self.bs = _Bordered(self.resjac, self.p_fixed, self.c,
-                            self.problem._aug_chord(self.free_idx))
+        bs = self.bs = _Bordered.take(self.resjac, self.p_fixed, self.c,
+                                      self.problem._aug_chord(self.free_idx))
         self.points.append(self.point(y, (start.residual,), 0, "start"))
-        t = self.tangent(y, None)
-        if t is None or not np.all(np.isfinite(t)):
-            return self.outcome("singular", "no tangent at the start point")
-        # the start must be a regular point: the bordered system must be nonsingular
-        t = self.tangent(y, t, fresh=False)
-        if t is None:
-            return self.outcome("singular", "singular augmented Jacobian at the start (a "
-                                            "branch point or a degenerate Hopf point)")
+        # the start's tangent, or the one the last run left with bs if it started here (the
+        # other direction of a curve: the same y, p and c, so the same tangent), used once
+        key = (y.tobytes(), bs.data.tobytes())
+        if bs.start_tangent is not None and bs.start_tangent[0] == key:
+            t = bs.start_tangent[1]
+            bs.start_tangent = None
+        else:
+            t = self.tangent(y, None)
+            if t is None or not np.all(np.isfinite(t)):
+                return self.outcome("singular", "no tangent at the start point")
+            # the start must be a regular point: the bordered system must be nonsingular
+            t = self.tangent(y, t, fresh=False)
+            if t is None:
+                return self.outcome("singular", "singular augmented Jacobian at the start "
+                                                "(a branch point or a degenerate Hopf point)")
+            bs.start_tangent = (key, t)
         lead = ip[f1] if abs(t[ip[f1]]) > 1e-8 else ip[f2]
         if np.sign(t[lead]) != self.direction:
             t = -t
@@ -363,10 +387,14 @@ class _Continuation:
         y, t, h = self.y, self.t, self.h
         wt = self.W * t
         y_lin = y + h * t
-        y_pred = y_lin if self.kappa is None else y_lin + (0.5 * h * h) * self.kappa
+        if self.kappa is None:
+            y_pred, dev = y_lin, 0.0
+        else:                       # dev >= |y_pred - y_lin| (for step_tangent's test)
+            y_pred = y_lin + (0.5 * h * h) * self.kappa
+            dev = 0.5 * h * h * math.sqrt(float(self.kappa.dot(self.kappa)))
         cr = _chord_correct(self.bs, y_pred, wt, float(wt.dot(y)) + h, self.tol,
                             self.max_corrector)
-        t_new = self.step_tangent(cr, y_lin, t, wt, h)
+        t_new = self.step_tangent(cr, y_lin, t, wt, h, dev)
         if t_new is None:
             self.h = h = h * 0.5
             if h < self.min_step:
@@ -588,9 +616,10 @@ def continue_hopf(problem: HopfProblem, start: HopfPoint, free: Sequence[str],
     the bordered system with border e_p1, else e_p2, else by SVD, then refined with the
     border W t), after a change of c, on a bound, and in the fold location. Folds are
     located by the Illinois method on the exact tangent's p1 component, with Newton's
-    corrector (:func:`_newton`) at each trial arclength; bound points by Newton's method
-    in the other free parameter with the bounded one fixed on the bound, from the quadratic
-    arc through the step's end points; both to ``tol``.
+    corrector (:func:`_newton`) at each trial arclength; bound points by the chord
+    corrector of the same bordered system with the border row e_k (the bounded unknown held
+    on the bound, the other free parameter solved for), from the quadratic arc through the
+    step's end points (:meth:`_Continuation.locate_bound`); both to ``tol``.
 
     The step is halved when the corrector fails or the tangent turns by more than ~37
     degrees, and grown by 1.5 (up to ``max_step``) after a corrector that converged in <= 4
