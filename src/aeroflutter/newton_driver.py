@@ -235,29 +235,9 @@ def chord_driver(fun: ca.Function, rfun: ca.Function, kernel=None) -> ChordDrive
     None on the ``vm`` path and, after a one-line notice, where ``kernel="auto"`` cannot
     have it; ``kernel="compiled"``: the driver or :class:`~aeroflutter.kernels.KernelError`.
     Built and cached as :func:`newton_driver`'s library."""
-    kernel = kernels.check_kernel(kernel)
-    if kernel == "vm":
-        return None
-    then = "the chord corrector runs in Python around the compiled kernels"
-    name = f"{fun.name()}_chord"
-    try:
-        source = chord_source(fun, rfun)
-    except RuntimeError as exc:
-        return kernels._fallback(kernel, None, f"codegen-{name}", f"no chord driver for "
-                                 f"`{fun.name()}` ({str(exc).strip().splitlines()[-1][:120]})",
-                                 then)
-    digest = hashlib.sha256(source.encode()).hexdigest()
-
-    def load(so: Path):
-        try:
-            lib = ctypes.CDLL(str(so))
-            size = lib.aeroflutter_chord_size
-        except (OSError, AttributeError):
-            return None
-        size.restype = _I
-        return ChordDriver(lib, fun, rfun, so) if size() == fun.nnz_in(0) else None
-
-    return kernels.compiled_library(name, digest, lambda: source, load, kernel, None, then)
+    return _driver(fun, "chord", lambda: chord_source(fun, rfun),
+                   lambda lib, so: ChordDriver(lib, fun, rfun, so), kernel,
+                   "the chord corrector runs in Python around the compiled kernels")
 
 
 def driver_source(fun: ca.Function) -> str:
@@ -282,15 +262,27 @@ def newton_driver(fun: ca.Function, kernel=None) -> NewtonDriver | None:
     """The compiled Newton driver of ``fun`` (see the module docstring), or None on the
     ``vm`` path and, after a one-line notice, where ``kernel="auto"`` cannot have it;
     ``kernel="compiled"``: the driver or :class:`~aeroflutter.kernels.KernelError`."""
+    return _driver(fun, "newton", lambda: driver_source(fun),
+                   lambda lib, so: NewtonDriver(lib, fun, so), kernel,
+                   "Newton's method runs in Python around the compiled kernel")
+
+
+def _driver(fun: ca.Function, kind: str, source_of, make, kernel, then: str):
+    """The ``kind`` ("newton" or "chord") driver of ``fun``: its C from ``source_of()``
+    (RuntimeError: cannot be driven), built and cached by
+    :func:`aeroflutter.kernels.compiled_library`, loaded with ctypes and wrapped by
+    ``make(lib, path)`` when the library's ``aeroflutter_<kind>_size()`` is ``fun``'s
+    number of unknowns; None on the ``vm`` path or (``auto``, after a notice ending with
+    ``then``) where it cannot be had."""
     kernel = kernels.check_kernel(kernel)
     if kernel == "vm":
         return None
-    then = "Newton's method runs in Python around the compiled kernel"
-    name = f"{fun.name()}_newton"
+    name = f"{fun.name()}_{kind}"
+    what = "Newton" if kind == "newton" else kind
     try:
-        source = driver_source(fun)
+        source = source_of()
     except RuntimeError as exc:
-        return kernels._fallback(kernel, None, f"codegen-{name}", f"no Newton driver for "
+        return kernels._fallback(kernel, None, f"codegen-{name}", f"no {what} driver for "
                                  f"`{fun.name()}` ({str(exc).strip().splitlines()[-1][:120]})",
                                  then)
     digest = hashlib.sha256(source.encode()).hexdigest()
@@ -298,10 +290,10 @@ def newton_driver(fun: ca.Function, kernel=None) -> NewtonDriver | None:
     def load(so: Path):
         try:
             lib = ctypes.CDLL(str(so))
-            size = lib.aeroflutter_newton_size
+            size = getattr(lib, f"aeroflutter_{kind}_size")
         except (OSError, AttributeError):
             return None
         size.restype = _I
-        return NewtonDriver(lib, fun, so) if size() == fun.nnz_in(0) else None
+        return make(lib, so) if size() == fun.nnz_in(0) else None
 
     return kernels.compiled_library(name, digest, lambda: source, load, kernel, None, then)
