@@ -352,11 +352,13 @@ def _bench_hopf(results, kernel):
         return _best(lambda: [fn() for _ in range(k)], 1)[0] / k
 
     # the machine's speed drifts on a ~0.1 s scale: the curves and the floor's pieces are
-    # timed in turns, 30 rounds, and each cost is its best round
+    # timed in turns, 30 rounds, and each cost is its best round. Within a round each is the
+    # mean of back-to-back calls, so both sides start equally warm: the floor's pieces over
+    # 100 calls, the curves over 3 (a curve's run is 22 points, ~30 floors)
     t_cont = t_stop = t_eig = t_eig_np = t_solve = math.inf
     for _ in range(30):
-        t_cont = min(t_cont, _best(both_ways, 1)[0])
-        t_stop = min(t_stop, _best(live, 1)[0])
+        t_cont = min(t_cont, per(both_ways, 3))
+        t_stop = min(t_stop, per(live, 3))
         t_eig = min(t_eig, per(lambda: scipy.linalg.eig(A, B, right=False)))
         t_eig_np = min(t_eig_np, per(lambda: np.linalg.eigvals(np.linalg.solve(B, A))))
         t_solve = min(t_solve, per(lambda: np.linalg.solve(M_aug, r_aug)))
