@@ -71,3 +71,19 @@ def kernel_cache(tmp_path, monkeypatch):
     monkeypatch.setattr(kernels, "_NOTICED", set())
     monkeypatch.setattr(kernels, "_COMPILER", {})
     return tmp_path / "kernels"
+
+
+def refusing_compiler(directory: Path, marker: str, message: str) -> Path:
+    """A stand-in C compiler in ``directory``: the real one (``aeroflutter.kernels``'s) except
+    for a source containing ``marker`` (a grep pattern), which it refuses with ``message``
+    on stderr and exit 3 (for the tests of one library's build failure)."""
+    from aeroflutter import kernels
+
+    real = kernels.compiler()[0][0]
+    cc = directory / "picky-cc"
+    cc.write_text("#!/bin/sh\n"
+                  "for a in \"$@\"; do case \"$a\" in *.c) if grep -q '" + marker + "' \"$a\"; "
+                  "then echo '" + message + "' >&2; exit 3; fi;; esac; done\n"
+                  f"exec {real} \"$@\"\n")
+    cc.chmod(0o755)
+    return cc

@@ -28,7 +28,7 @@ import pytest
 from aeroflutter import kernels, newton_driver
 from aeroflutter.solvers.bifurcation import HopfProblem, locate_hopf
 from aeroflutter.solvers.bifurcation._linalg import EPS, _RCOND_MIN, _lu_solve
-from conftest import IN_CI
+from conftest import IN_CI, refusing_compiler
 
 HAVE_CC = kernels.compiler() is not None
 needs_cc = pytest.mark.skipif(not HAVE_CC and not IN_CI,
@@ -356,13 +356,7 @@ def test_driver_build_failure_falls_back_with_one_notice(tmp_path, kernel_cache,
     """A compiler that builds the CasADi kernels but fails on the driver's source: kernel=auto
     runs Newton in Python around the compiled kernel, after one notice; kernel=compiled
     raises KernelError naming the failure."""
-    real = kernels.compiler()[0][0]
-    cc = tmp_path / "picky-cc"
-    cc.write_text("#!/bin/sh\n"
-                  "for a in \"$@\"; do case \"$a\" in *.c) if grep -q aeroflutter_newton \"$a\"; "
-                  "then echo 'picky-cc: no drivers' >&2; exit 3; fi;; esac; done\n"
-                  f"exec {real} \"$@\"\n")
-    cc.chmod(0o755)
+    cc = refusing_compiler(tmp_path, 'aeroflutter_newton', 'picky-cc: no drivers')
     monkeypatch.setenv("CC", str(cc))
     pr = brusselator("auto")
     a, b = 1.3, 2.69 + 0.4

@@ -36,7 +36,7 @@ from aeroflutter.models.lb16.model import LB16
 from aeroflutter.solvers.bifurcation import HopfProblem, continue_hopf, locate_hopf
 from aeroflutter.solvers.bifurcation import continuation as cont
 from aeroflutter.solvers.bifurcation import corrector as corr
-from conftest import IN_CI
+from conftest import IN_CI, refusing_compiler
 
 HAVE_CC = kernels.compiler() is not None
 needs_cc = pytest.mark.skipif(not HAVE_CC and not IN_CI,
@@ -306,13 +306,7 @@ def test_chord_driver_build_failure_falls_back_with_one_notice(tmp_path, kernel_
     """A compiler that builds the CasADi kernels and the Newton driver but fails on the chord
     driver's source: kernel=auto runs the chord loop in Python around the compiled kernels,
     after one notice; kernel=compiled raises KernelError naming the failure."""
-    real = kernels.compiler()[0][0]
-    cc = tmp_path / "picky-cc"
-    cc.write_text("#!/bin/sh\n"
-                  "for a in \"$@\"; do case \"$a\" in *.c) if grep -q 'define AF_CHORD' \"$a\"; "
-                  "then echo 'picky-cc: no chords' >&2; exit 3; fi;; esac; done\n"
-                  f"exec {real} \"$@\"\n")
-    cc.chmod(0o755)
+    cc = refusing_compiler(tmp_path, 'define AF_CHORD', 'picky-cc: no chords')
     monkeypatch.setenv("CC", str(cc))
     pr, curve = _bruss_curve("auto")
     assert (len(curve.points), curve.status) == SYNTHETIC["bruss+"][::2]
