@@ -17,6 +17,20 @@ if str(TESTS) not in sys.path:
 IN_CI = os.environ.get("CI", "").lower() in ("1", "true", "yes")
 
 
+def _have_cc() -> bool:
+    from aeroflutter import kernels
+
+    return kernels.compiler() is not None
+
+
+#: a C compiler is here (the compiled kernel path can be built)
+HAVE_CC = _have_cc()
+#: mark of a test of the compiled path: skipped without a compiler outside CI only (CI
+#: installs one: there a missing compiler fails the test, never skips it)
+needs_cc = pytest.mark.skipif(not HAVE_CC and not IN_CI,
+                              reason="no C compiler (cc/$CC): the compiled path cannot be built")
+
+
 @pytest.fixture(scope="session")
 def threedof_spec():
     from derivations.threedof import model

@@ -14,7 +14,7 @@ import pytest
 
 from aeroflutter import kernels
 from aeroflutter.casadi_buffers import BatchedFunction, BufferedFunction
-from test_kernels import needs_cc
+from conftest import needs_cc
 
 
 def _fJ():

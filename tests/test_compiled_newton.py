@@ -28,11 +28,8 @@ import pytest
 from aeroflutter import kernels, newton_driver
 from aeroflutter.solvers.bifurcation import HopfProblem, locate_hopf
 from aeroflutter.solvers.bifurcation._linalg import EPS, _RCOND_MIN, _lu_solve
-from conftest import IN_CI, refusing_compiler
+from conftest import needs_cc, refusing_compiler
 
-HAVE_CC = kernels.compiler() is not None
-needs_cc = pytest.mark.skipif(not HAVE_CC and not IN_CI,
-                              reason="no C compiler (cc/$CC): the compiled path cannot be built")
 REL = 1e-12
 
 

@@ -36,11 +36,8 @@ from aeroflutter.models.lb16.model import LB16
 from aeroflutter.solvers.bifurcation import HopfProblem, continue_hopf, locate_hopf
 from aeroflutter.solvers.bifurcation import continuation as cont
 from aeroflutter.solvers.bifurcation import corrector as corr
-from conftest import IN_CI, refusing_compiler
+from conftest import needs_cc, refusing_compiler
 
-HAVE_CC = kernels.compiler() is not None
-needs_cc = pytest.mark.skipif(not HAVE_CC and not IN_CI,
-                              reason="no C compiler (cc/$CC): the compiled path cannot be built")
 KERNELS = ["vm", pytest.param("compiled", marks=needs_cc)]
 TOL = 1e-11
 FREE = ("omega_bar", "ln_mu")

@@ -145,7 +145,7 @@ def test_flatten_is_shared_by_tables_and_frames():
     assert jsonout.flatten({"a": {"b": {"c": 1.0}}, "n": NAN, "k": np.int64(2),
                             "l": [np.float64(1.5), INF]}) == \
         {"a.b.c": 1.0, "n": pytest.approx(NAN, nan_ok=True), "k": 2, "l": [1.5, None]}
-    pytest.importorskip("pandas", reason="to_dataframe needs pandas (the test extra)")
+    import pandas  # noqa: F401  (a test dependency: a missing one must fail, not skip)
 
     @result_type
     @dataclass(frozen=True)

@@ -27,11 +27,8 @@ import pytest
 
 from aeroflutter import kernels
 from aeroflutter.casadi_buffers import BufferedFunction
-from conftest import IN_CI
+from conftest import needs_cc
 
-HAVE_CC = kernels.compiler() is not None
-needs_cc = pytest.mark.skipif(not HAVE_CC and not IN_CI,
-                              reason="no C compiler (cc/$CC): the compiled path cannot be built")
 REL = 1e-12
 
 

@@ -21,7 +21,7 @@ import pytest
 
 from aeroflutter import casadi_buffers, kernels, lanes
 from aeroflutter.casadi_buffers import BatchedFunction
-from test_kernels import needs_cc
+from conftest import needs_cc
 
 pytestmark = needs_cc
 SIZES = (1, lanes.W - 1, lanes.W, lanes.W + 1, 1003)
